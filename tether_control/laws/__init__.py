@@ -1,0 +1,1 @@
+"""Pure control laws: a snapshot in, a Command out; numpy only, no ROS."""

@@ -1,0 +1,31 @@
+"""Constant-tension reels (section 6.4, listing F.3 "variable length tethers").
+
+Per tether: while slack (rho < rho_o) reel in at rr_in; while the measured tension exceeds
+T_thd pay out at rr_out; otherwise hold. The reel moves once per control interval by
+rate * interval (the listing moved it at every integrator stage, see fidelity reel_increment).
+"""
+import numpy as np
+
+from tether_sim.core.snapshot import Command, FormationSnapshot
+
+
+class ConstantTension:
+    name = 'constant_tension'
+
+    def __init__(self, control_dt: float, tension_threshold_n: float = 200.0,
+                 reel_in_rate_m_s: float = 1.0, reel_out_rate_m_s: float = 1.0):
+        self.control_dt = control_dt
+        self.threshold = tension_threshold_n
+        self.rr_in = reel_in_rate_m_s
+        self.rr_out = reel_out_rate_m_s
+
+    def unstretched_length(self, length, unstretched, tension) -> np.ndarray:
+        slack = length < unstretched
+        out = unstretched.copy()
+        out[slack] -= self.rr_in * self.control_dt
+        out[~slack & (tension >= self.threshold)] += self.rr_out * self.control_dt
+        return np.maximum(out, 0.0)
+
+    def command(self, snap: FormationSnapshot) -> Command:
+        return Command(unstretched_length=self.unstretched_length(
+            snap.tether_length, snap.unstretched_length, snap.tether_tension))

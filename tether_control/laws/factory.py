@@ -1,0 +1,25 @@
+"""The control laws a scenario names, built from its controller entries."""
+from tether_sim.scenario import Scenario
+
+from .constant_tension import ConstantTension
+from .half_spring import ThrusterHalfSpring
+from .programmed_reels import ProgrammedReels
+
+
+def build_law(entry: dict, scenario: Scenario):
+    """One law object from a validated `control.controllers` entry."""
+    law = entry['law']
+    if law == 'thruster_half_spring':
+        return ThrusterHalfSpring(entry['thrust_n'], entry['deadband_m'])
+    if law == 'constant_tension':
+        return ConstantTension(scenario['control']['dt_s'], entry['tension_threshold_n'],
+                               entry['reel_in_rate_m_s'], entry['reel_out_rate_m_s'])
+    if law == 'programmed_reels':
+        from tether_sim.profiles import reel_profile
+        t, lengths = reel_profile(scenario, entry)
+        return ProgrammedReels(t, lengths, entry['deadband_m'])
+    raise ValueError(f'control law {law!r} has no formation implementation')
+
+
+def build_laws(scenario: Scenario) -> list:
+    return [build_law(e, scenario) for e in scenario['control']['controllers']]

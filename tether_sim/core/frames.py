@@ -1,0 +1,44 @@
+"""Reference frames: elementary rotations as in listing F.3, the orbit (e) and strobo (s) frames.
+
+Rotation matrices are passive (frame transformations): ``rot3(a) @ v`` expresses v in a frame
+turned by +a about axis 3, exactly as Rot_1/Rot_2/Rot_3 of listing F.3.
+"""
+import numpy as np
+
+
+def rot1(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, s], [0.0, -s, c]])
+
+
+def rot2(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
+
+
+def rot3(a: float) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def orbit_frame(r_com: np.ndarray, v_com: np.ndarray) -> np.ndarray:
+    """C^ei for CoM states of shape (..., 3): rows are e1 (anti-nadir), e2 (in-track), e3 (orbit normal).
+
+    For an equatorial prograde orbit this is R_3(nu) with nu = atan2(Y, X) (eq 5.67); built from
+    R and V it stays right when J2 or thrust tilts the orbit plane.
+    """
+    e1 = r_com / np.linalg.norm(r_com, axis=-1, keepdims=True)
+    h = np.cross(r_com, v_com)
+    e3 = h / np.linalg.norm(h, axis=-1, keepdims=True)
+    e2 = np.cross(e3, e1)
+    return np.stack([e1, e2, e3], axis=-2)
+
+
+def strobo_from_orbit(beta0: float) -> np.ndarray:
+    """C^se = R_2(-beta_o): the stroboscopic frame seen from the orbit frame (eq 5.68)."""
+    return rot2(-beta0)
+
+
+def to_frame(c: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Apply frame matrices c (..., 3, 3) to vectors v (..., k, 3) sharing leading axes."""
+    return np.einsum('...ij,...kj->...ki', c, v)

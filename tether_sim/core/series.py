@@ -1,0 +1,74 @@
+"""Time series of a formation run, one row per control step, grown in place.
+
+The runner, the monitor node and the MCAP analysis all fill one of these from snapshots and
+hand it to ``metrics.compute``, which is why the three agree to the bit.
+"""
+import numpy as np
+
+from .snapshot import FormationSnapshot
+
+FIELDS = ('t', 'position', 'velocity', 'tether_length', 'tether_rate', 'tether_tension',
+          'tether_slack', 'unstretched_length', 'thrust')
+
+
+class FormationSeries:
+    """Arrays: t (S,), position/velocity/thrust (S, N, 3), tether_* and unstretched_length (S, T).
+
+    thrust[k] is the thrust applied over the interval that starts at row k.
+    """
+
+    def __init__(self, body_names, tether_names, pairs, masses, capacity: int = 1024):
+        self.body_names, self.tether_names = tuple(body_names), tuple(tether_names)
+        self.pairs, self.masses = np.asarray(pairs), np.asarray(masses, float)
+        n, m = len(self.body_names), len(self.tether_names)
+        self._shapes = {'t': (), 'position': (n, 3), 'velocity': (n, 3), 'thrust': (n, 3),
+                        'tether_length': (m,), 'tether_rate': (m,), 'tether_tension': (m,),
+                        'tether_slack': (m,), 'unstretched_length': (m,)}
+        self._data = {k: np.zeros((capacity,) + s, bool if k == 'tether_slack' else float)
+                      for k, s in self._shapes.items()}
+        self.size = 0
+
+    @classmethod
+    def for_snapshot(cls, snap: FormationSnapshot, capacity: int = 1024) -> 'FormationSeries':
+        return cls(snap.body_names, snap.tether_names, snap.tether_pairs, snap.masses, capacity)
+
+    def append(self, snap: FormationSnapshot, thrust: np.ndarray | None = None) -> None:
+        """Add a snapshot; thrust is what will be applied from it on (zeros if None)."""
+        if self.size == len(self._data['t']):
+            for k, a in self._data.items():
+                self._data[k] = np.concatenate([a, np.zeros_like(a)])
+        i = self.size
+        d = self._data
+        d['t'][i] = snap.t
+        d['position'][i] = snap.position
+        d['velocity'][i] = snap.velocity
+        d['tether_length'][i] = snap.tether_length
+        d['tether_rate'][i] = snap.tether_rate
+        d['tether_tension'][i] = snap.tether_tension
+        d['tether_slack'][i] = snap.tether_slack
+        d['unstretched_length'][i] = snap.unstretched_length
+        d['thrust'][i] = 0.0 if thrust is None else thrust
+        self.size += 1
+
+    def set_thrust(self, row: int, thrust: np.ndarray) -> None:
+        self._data['thrust'][row] = thrust
+
+    def __getattr__(self, name):
+        if name in FIELDS:
+            return self._data[name][:self.size]
+        raise AttributeError(name)
+
+    def arrays(self) -> dict:
+        out = {k: getattr(self, k) for k in FIELDS}
+        out.update(body_names=np.array(self.body_names), tether_names=np.array(self.tether_names),
+                   tether_pairs=self.pairs, masses=self.masses)
+        return out
+
+    @classmethod
+    def from_arrays(cls, a: dict) -> 'FormationSeries':
+        s = cls([str(x) for x in a['body_names']], [str(x) for x in a['tether_names']],
+                a['tether_pairs'], a['masses'], capacity=max(1, len(a['t'])))
+        for k in FIELDS:
+            s._data[k][:len(a['t'])] = a[k]
+        s.size = len(a['t'])
+        return s

@@ -1,0 +1,219 @@
+"""Find, merge, override and validate scenarios.
+
+A scenario is named by a preset (a YAML file under config/scenarios/) or by a path. A preset
+may ``extends:`` another; `--set key.path=value` overrides apply last, values parsed as YAML.
+"""
+import copy
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from .fields import ScenarioError, check_value, validate_section
+from .schema import CONTROLLERS, FIDELITY_PRESETS, FORMATION_SCENARIO
+
+PACKAGE = 'tether_testbed'
+
+
+def config_dir() -> Path:
+    """config/ of a source checkout or editable install, else the installed share directory."""
+    env = os.environ.get('TETHER_CONFIG_DIR')
+    if env:
+        return Path(env)
+    here = Path(__file__).resolve().parents[2] / 'config'
+    if here.is_dir():
+        return here
+    try:
+        from ament_index_python.packages import get_package_share_directory
+        return Path(get_package_share_directory(PACKAGE)) / 'config'
+    except (ImportError, LookupError, OSError):
+        return here
+
+
+def presets_dir() -> Path:
+    return config_dir() / 'scenarios'
+
+
+def list_presets() -> dict[str, str]:
+    """Preset name -> description, sorted by name."""
+    out = {}
+    for path in sorted(presets_dir().glob('*.yaml')):
+        out[path.stem] = _read_yaml(path).get('description', '')
+    return out
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario: ``data`` has every key filled in (SI units as the schema names them)."""
+
+    name: str
+    data: dict
+    source: str
+
+    def __getitem__(self, key):
+        return self.data[key]
+
+
+def _read_yaml(path: Path) -> dict:
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as e:
+        raise ScenarioError([f'not valid YAML: {e}'], str(path)) from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ScenarioError([f'top level should be a mapping, got {type(data).__name__}'], str(path))
+    return data
+
+
+def _locate(ref: str) -> Path:
+    path = Path(ref)
+    if path.suffix in ('.yaml', '.yml') or path.exists():
+        if not path.exists():
+            raise ScenarioError([f'no such file {ref!r}'], 'scenario')
+        return path
+    preset = presets_dir() / f'{ref}.yaml'
+    if not preset.exists():
+        raise ScenarioError([f'{ref!r} is neither a file nor a preset; presets: '
+                             + ', '.join(list_presets())], 'scenario')
+    return preset
+
+
+def deep_merge(base: dict, over: dict) -> dict:
+    out = copy.deepcopy(base)
+    for k, v in over.items():
+        out[k] = deep_merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
+    return out
+
+
+def _resolve_extends(path: Path, seen=()) -> dict:
+    data = _read_yaml(path)
+    parent = data.get('extends')
+    if parent is None:
+        return data
+    if not isinstance(parent, str):
+        raise ScenarioError([f'extends: {parent!r} should be a preset name'], str(path))
+    if parent in seen:
+        raise ScenarioError([f'extends: {parent!r} makes a cycle ({" -> ".join(seen)})'], str(path))
+    base = _resolve_extends(_locate(parent), seen + (parent,))
+    merged = deep_merge(base, {k: v for k, v in data.items() if k != 'extends'})
+    merged.setdefault('description', data.get('description', ''))
+    return merged
+
+
+def parse_override(text: str) -> tuple[list[str], object]:
+    """'a.b.c=value' -> (['a', 'b', 'c'], value parsed as YAML)."""
+    if '=' not in text:
+        raise ScenarioError([f'--set {text!r}: expected key.path=value'], 'override')
+    key, raw = text.split('=', 1)
+    parts = [p for p in key.strip().split('.') if p]
+    if not parts:
+        raise ScenarioError([f'--set {text!r}: empty key'], 'override')
+    try:
+        value = yaml.safe_load(raw)
+    except yaml.YAMLError:
+        value = raw
+    return parts, value
+
+
+def apply_overrides(data: dict, overrides) -> dict:
+    out = copy.deepcopy(data)
+    for text in overrides or ():
+        parts, value = parse_override(text)
+        node = out
+        for p in parts[:-1]:
+            if p.isdigit() and isinstance(node, list):
+                node = node[int(p)]
+                continue
+            nxt = node.get(p)
+            if not isinstance(nxt, (dict, list)):
+                nxt = node[p] = {}
+            node = nxt
+        last = parts[-1]
+        if isinstance(node, list) and last.isdigit():
+            node[int(last)] = value
+        else:
+            node[last] = value
+    return out
+
+
+def load_scenario(ref: str | dict, overrides=()) -> Scenario:
+    """Load a preset name, file path or raw dict, apply overrides, validate; raise ScenarioError."""
+    if isinstance(ref, dict):
+        name, source, raw = ref.get('name', 'inline'), 'inline', dict(ref)
+        raw.pop('name', None)
+        if 'extends' in raw:
+            base = _resolve_extends(_locate(raw['extends']))
+            raw = deep_merge(base, {k: v for k, v in raw.items() if k != 'extends'})
+    else:
+        path = _locate(ref)
+        name, source, raw = path.stem, str(path), _resolve_extends(path)
+    raw = apply_overrides(raw, overrides)
+    raw.pop('extends', None)
+    return Scenario(name, validate(raw, source), source)
+
+
+def validate(raw: dict, source: str = 'scenario') -> dict:
+    """Schema check, then the checks that involve several fields."""
+    problems: list[str] = []
+    model = raw.get('model', 'formation')
+    if model != 'formation':
+        from .rigid import validate_rigid
+        return validate_rigid(raw, source)
+    data = validate_section(FORMATION_SCENARIO, raw, '', problems)
+    if not problems:
+        _cross_checks(data, problems)
+    if problems:
+        raise ScenarioError(problems, source)
+    return data
+
+
+def _cross_checks(d: dict, problems: list[str]) -> None:
+    orbit = {k: v for k, v in d['orbit'].items() if v is not None}
+    if len(orbit) != 1:
+        problems.append(f'orbit: give exactly one of radius_du, radius_m, altitude_m (got {sorted(orbit) or "none"})')
+    f, ic = d['formation'], d['initial_conditions']
+    if f['topology'] == 'two_body' and f['bodies'] != 2:
+        problems.append(f'formation.bodies: {f["bodies"]} with topology two_body; allowed: 2')
+    if f['topology'] == 'ring' and f['bodies'] < 3:
+        problems.append(f'formation.bodies: {f["bodies"]} for a ring; allowed: >= 3')
+    if ic['setup'] == 'thomson' and ic['spin_rate_ratio'] is None:
+        problems.append('initial_conditions.spin_rate_ratio: missing; the thomson set-up needs it')
+    if ic['setup'] in ('likins_pringle', 'single_satellite_ellipse') and ic['spin_rate_ratio'] is None:
+        if abs(math.cos(math.radians(ic['cone_angle_deg']))) < 1e-9:
+            problems.append(f'initial_conditions.cone_angle_deg: {ic["cone_angle_deg"]!r} is a singular '
+                            'L-P cone angle (cos beta = 0: no spin, eq 5.26); allowed: any other angle')
+    if ic['setup'] == 'thomson' and ic['cone_angle_deg'] != 0.0:
+        problems.append(f'initial_conditions.cone_angle_deg: {ic["cone_angle_deg"]!r} with thomson; '
+                        'allowed: 0 (a Thomson spin lies in the orbit plane)')
+    integ, ctl = d['integrator'], d['control']
+    if ctl['dt_s'] is None:
+        ctl['dt_s'] = integ['dt_s']
+    ratio = ctl['dt_s'] / integ['dt_s']
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        problems.append(f'control.dt_s: {ctl["dt_s"]!r} is not a whole multiple of integrator.dt_s '
+                        f'({integ["dt_s"]!r}); allowed: k * {integ["dt_s"]!r}, k = 1, 2, ...')
+    if d['duration_s'] / ctl['dt_s'] > 5e7:
+        problems.append(f'duration_s: {d["duration_s"]!r} is {d["duration_s"] / ctl["dt_s"]:.3g} control '
+                        'steps; allowed: at most 5e7 (lengthen control.dt_s)')
+    ctl['controllers'] = [_check_controller(c, i, problems) for i, c in enumerate(ctl['controllers'])]
+    names = [c.get('law') for c in ctl['controllers']]
+    if len(set(names)) != len(names):
+        problems.append(f'control.controllers: {names} names a law twice; allowed: each law once')
+    fid = d['fidelity']
+    for k, v in FIDELITY_PRESETS[fid['preset']].items():
+        if fid[k] is None:
+            fid[k] = v
+
+
+def _check_controller(c, i: int, problems: list[str]) -> dict:
+    path = f'control.controllers[{i}]'
+    if not isinstance(c, dict) or 'law' not in c:
+        problems.append(f'{path}: {c!r} should be a mapping with a law: key; laws: ' + ', '.join(CONTROLLERS))
+        return c if isinstance(c, dict) else {}
+    law = check_value(CONTROLLERS['thruster_half_spring']['law'], c['law'], f'{path}.law', problems)
+    if law not in CONTROLLERS:
+        return c
+    return validate_section(CONTROLLERS[law], c, path, problems)

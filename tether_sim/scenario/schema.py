@@ -1,0 +1,165 @@
+"""The scenario schema: every key a scenario file may hold, its type, range, unit and meaning.
+
+docs/scenarios.md is generated from this module (``tether scenarios --schema``) and a test keeps
+the two in step.
+"""
+from .fields import Field
+
+TETHER_MODELS = ('tension_only', 'full_spring', 'quadratic', 'none')
+TOPOLOGIES = ('two_body', 'ring', 'hub_and_spoke', 'closed_hub_and_spoke')
+SETUPS = ('likins_pringle', 'thomson', 'generalized', 'single_satellite_ellipse')
+LAWS = ('thruster_half_spring', 'programmed_reels', 'precession_torque', 'constant_tension')
+
+
+def _km_hint(value):
+    return ('that is under 50 m; lengths are in metres (10 km is 10000)'
+            if value < 50.0 else None)
+
+
+FORMATION = {
+    'topology': Field('str', 'ring', 'how the bodies are tied (eqs 5.1, 5.32-5.34, 5.6, 5.8, 5.88)',
+                      choices=TOPOLOGIES),
+    'bodies': Field('int', 3, 'number of peripheral bodies (two_body: 2)', minimum=2, maximum=64),
+    'mass_kg': Field('number', 200.0, 'mass of each peripheral body', 'kg', minimum=0.0,
+                     exclusive_minimum=True),
+    'hub_mass_kg': Field('number', 300.0, 'mass of the hub (hub_and_spoke topologies)', 'kg',
+                         minimum=0.0, exclusive_minimum=True),
+}
+
+TETHER = {
+    'model': Field('str', 'tension_only', 'connection model (eqs 5.48-5.49, 5.3.3, 5.80)',
+                   choices=TETHER_MODELS),
+    'stiffness': Field('number', 20.0, 'K_s: N/m for linear models, N/m^2 for quadratic', 'N/m',
+                       minimum=0.0),
+    'damping_n_s_per_m': Field('number', 0.05, 'mu_d, damper coefficient (eq 5.49)', 'N s/m',
+                               minimum=0.0),
+    'unstretched_length_m': Field('number', 10000.0, 'rho_o, the unstretched length of the tethers '
+                                  '(ring tethers of closed hub-and-spoke use the chord)', 'm',
+                                  minimum=0.0, exclusive_minimum=True, hint=_km_hint),
+}
+
+ORBIT = {
+    'radius_du': Field('number', None, 'reference orbit radius in Earth radii (DU); one of '
+                       'radius_du, radius_m, altitude_m', 'DU', minimum=1.0, exclusive_minimum=True),
+    'radius_m': Field('number', None, 'reference orbit radius', 'm', minimum=6378136.55,
+                      exclusive_minimum=True),
+    'altitude_m': Field('number', None, 'reference orbit altitude above R_E = 6378.13655 km', 'm',
+                        minimum=0.0, exclusive_minimum=True),
+}
+
+INITIAL_CONDITIONS = {
+    'setup': Field('str', 'likins_pringle', 'how the formation starts (sections 5.1.5, 5.2.3, 5.3, 6.2.1)',
+                   choices=SETUPS),
+    'cone_angle_deg': Field('number', 40.0, 'beta_o: L-P cone angle; also fixes the strobo frame',
+                            'deg', minimum=-180.0, maximum=360.0),
+    'spin_rate_ratio': Field('number', None, 'SR = psi_dot / nu_dot; thomson: required; '
+                             'likins_pringle: overrides the L-P value (eq 5.26)', ''),
+    'rho_m': Field('number', None, 'initial tether length rho(0); default: the steady-state '
+                   'length of fig 5.4 (rho_o in free flight)', 'm', minimum=0.0,
+                   exclusive_minimum=True, hint=_km_hint),
+    'alpha_deg': Field('number', 0.0, 'alpha: in-plane angle of body 1 (generalized set-up)', 'deg'),
+    'alpha_rate_deg_s': Field('number', 0.0, 'alpha_dot (generalized set-up)', 'deg/s'),
+    'beta_rate_deg_s': Field('number', 0.0, 'beta_dot (generalized set-up)', 'deg/s'),
+    'rho_rate_m_s': Field('number', 0.0, 'rho_dot: uniform stretch rate (generalized set-up)', 'm/s'),
+    'period_matching': Field('bool', False, 'match every body\'s orbital energy to the CoM (appendix C)'),
+}
+
+PERTURBATIONS = {
+    'j2': Field('bool', False, 'add the J2 zonal harmonic to gravity'),
+}
+
+INTEGRATOR = {
+    'method': Field('str', 'rk4', 'fixed-step RK4 (listing F.3)', choices=('rk4',)),
+    'dt_s': Field('number', 1.0, 'integration step', 's', minimum=0.0, exclusive_minimum=True,
+                  maximum=600.0),
+}
+
+FIDELITY = {
+    'preset': Field('str', 'physical', "'physical' follows the equations; 'seed' sets every option "
+                    'below as the MATLAB code of appendix F did', choices=('physical', 'seed')),
+    'damper_law': Field('str', None, 'equation (eq 5.49) or seed_code (listing F.3: times rho^2 in km)',
+                        choices=('equation', 'seed_code')),
+    'control_evaluation': Field('str', None, 'sampled once per control interval, or at every '
+                                'integrator stage (in-process only)',
+                                choices=('sampled', 'integrator_stages')),
+    'delta_v_accounting': Field('str', None, 'applied_impulse, or seed_stage_count (2 per pair '
+                                'per stage, as listing F.3)', choices=('applied_impulse', 'seed_stage_count')),
+    'reel_increment': Field('str', None, 'per_step, or per_stage as the listing did',
+                            choices=('per_step', 'per_stage')),
+    'j2_form': Field('str', None, 'textbook, or seed_eq_6_5 as printed', choices=('textbook', 'seed_eq_6_5')),
+}
+
+FIDELITY_PRESETS = {
+    'physical': {'damper_law': 'equation', 'control_evaluation': 'sampled',
+                 'delta_v_accounting': 'applied_impulse', 'reel_increment': 'per_step',
+                 'j2_form': 'textbook'},
+    'seed': {'damper_law': 'seed_code', 'control_evaluation': 'integrator_stages',
+             'delta_v_accounting': 'seed_stage_count', 'reel_increment': 'per_stage',
+             'j2_form': 'seed_eq_6_5'},
+}
+
+CONTROL = {
+    'dt_s': Field('number', None, 'control interval; a whole multiple of integrator.dt_s '
+                  '(default: integrator.dt_s)', 's', minimum=0.0, exclusive_minimum=True),
+    'thrust_limit_n': Field('number', 1000.0, 'largest thrust any body\'s actuator gives; '
+                            'larger commands are clamped', 'N', minimum=0.0, exclusive_minimum=True),
+    'controllers': Field('list', [], 'control laws that act in this run (see controllers)'),
+}
+
+CONTROLLERS = {
+    'thruster_half_spring': {
+        'law': Field('str', choices=LAWS),
+        'thrust_n': Field('number', 2.0, 'F_t, thrust of each of the pair (eq 6.3)', 'N', minimum=0.0,
+                          exclusive_minimum=True),
+        'deadband_m': Field('number', 0.1, 'Q_d, dead band below rho_o before firing (eq 6.3)', 'm',
+                            minimum=0.0),
+    },
+    'constant_tension': {
+        'law': Field('str', choices=LAWS),
+        'tension_threshold_n': Field('number', 200.0, 'T_thd: pay out above this tension', 'N',
+                                     minimum=0.0, exclusive_minimum=True),
+        'reel_in_rate_m_s': Field('number', 1.0, 'rr_in: reel-in speed while slack', 'm/s',
+                                  minimum=0.0, exclusive_minimum=True),
+        'reel_out_rate_m_s': Field('number', 1.0, 'rr_out: pay-out speed while over-tensioned', 'm/s',
+                                   minimum=0.0, exclusive_minimum=True),
+    },
+    'programmed_reels': {
+        'law': Field('str', choices=LAWS),
+        'profile': Field('str', 'free_flight', 'where rho_o(t) comes from: the free-flight run of the '
+                         'same set-up, or a recording', choices=('free_flight', 'recording')),
+        'recording': Field('str', None, 'MCAP file whose tether lengths give the profile '
+                           '(profile: recording)'),
+        'deadband_m': Field('number', 0.01, 'no reel motion for changes below this (listing F.3)', 'm',
+                            minimum=0.0),
+    },
+    'precession_torque': {
+        'law': Field('str', choices=LAWS),
+    },
+}
+
+RECORDING = {
+    'mcap': Field('str', None, 'write every message of a ROS run to this MCAP file'),
+}
+
+OUTPUT = {
+    'plots': Field('bool', True, 'draw the standard figures as PNG'),
+    'plot_max_points': Field('int', 4000, 'time-series points kept per curve in plots', minimum=100),
+}
+
+FORMATION_SCENARIO = {
+    'description': Field('str', '', 'one line shown by `tether scenarios`'),
+    'extends': Field('str', None, 'preset this one starts from; its keys are overridden here'),
+    'model': Field('str', 'formation', 'formation of point masses, or a rigid body (chapter IV)',
+                   choices=('formation', 'rigid_body', 'semi_rigid_body')),
+    'duration_s': Field('number', 10000.0, 'simulated time', 's', minimum=0.0, exclusive_minimum=True),
+    'formation': FORMATION,
+    'tether': TETHER,
+    'orbit': ORBIT,
+    'initial_conditions': INITIAL_CONDITIONS,
+    'perturbations': PERTURBATIONS,
+    'integrator': INTEGRATOR,
+    'control': CONTROL,
+    'fidelity': FIDELITY,
+    'recording': RECORDING,
+    'output': OUTPUT,
+}
