@@ -6,4 +6,4 @@ orbit: {radius_du: 1.1}
 initial_conditions: {setup: likins_pringle, cone_angle_deg: 40.0}
 perturbations: {j2: false}
 integrator: {method: rk4, dt_s: 1.0}
-duration_s: 10000.0
+duration: 10000.0

@@ -163,7 +163,7 @@ def single_satellite_ellipse(y_lp: np.ndarray, orbit: ReferenceOrbit, steps_per_
     n = y_lp.shape[1]
     period = orbit.period_s
     h = period / steps_per_orbit
-    f = lambda t, s: np.concatenate([s[1:2], point_mass(s[0:1], orbit.mu)[None]], axis=0)  # noqa: E731
+    f = lambda t, s: np.concatenate([s[1:2], point_mass(s[0:1], orbit.mu)])  # noqa: E731
     body = np.stack([y_lp[0, 0:1], y_lp[1, 0:1]])            # (2, 1, 3)
     ref = np.stack([orbit.position[None], orbit.velocity[None]])
     out = y_lp.copy()

@@ -15,6 +15,11 @@ from .loader import Scenario
 def build_topology(f: dict) -> tuple[topo.Topology, np.ndarray]:
     n = f['bodies']
     kind = f['topology']
+    if kind == 'custom':
+        names = [b['name'] for b in f['custom_bodies']]
+        pairs = [[names.index(a), names.index(b)] for a, b in (t['between'] for t in f['custom_tethers'])]
+        t = topo.custom(names, pairs, [b['position'] for b in f['custom_bodies']])
+        return t, np.array([b['mass_kg'] for b in f['custom_bodies']])
     t = {'two_body': lambda: topo.two_body(), 'ring': lambda: topo.ring(n),
          'hub_and_spoke': lambda: topo.hub_and_spoke(n),
          'closed_hub_and_spoke': lambda: topo.closed_hub_and_spoke(n)}[kind]()
@@ -56,8 +61,8 @@ def build_formation(scenario: Scenario) -> FormationSetup:
     orbit = ic.ReferenceOrbit(orbit_radius(d['orbit']))
     unit_len = unit_tether_lengths(t)
     # Unit geometry is scaled so that the first tether has length rho; rho_o per tether follows.
-    geom = t.unit_geometry / unit_len[0]
-    unit_len = unit_len / unit_len[0]
+    scale = unit_len[0] if len(unit_len) else 1.0
+    geom, unit_len = t.unit_geometry / scale, unit_len / scale
     rho_o = teth['unstretched_length_m'] * unit_len
     beta = math.radians(icd['cone_angle_deg'])
     state = _initial_state(d, t, masses, geom, unit_len, orbit, beta)
@@ -69,7 +74,7 @@ def build_formation(scenario: Scenario) -> FormationSetup:
     return FormationSetup(
         topology=t, masses=masses, dynamics=dyn, unstretched_length=rho_o, initial_state=state,
         dt=d['integrator']['dt_s'], control_dt=ctl['dt_s'],
-        n_steps=int(round(d['duration_s'] / ctl['dt_s'])), cone_angle=beta, nu_dot=orbit.nu_dot,
+        n_steps=int(round(d['duration'] / ctl['dt_s'])), cone_angle=beta, nu_dot=orbit.nu_dot,
         thrust_limit_n=ctl['thrust_limit_n'])
 
 
@@ -101,8 +106,8 @@ def _spinning_state(icd, teth, t, masses, geom, unit_len, orbit, beta) -> np.nda
         c, a = ic.axial_and_transverse_inertia(r_b, masses)
         sr = icd['spin_rate_ratio']
         psi_dot = sr * orbit.nu_dot if sr is not None else ic.lp_spin_rate(orbit.nu_dot, beta, c, a)
-        if icd['rho_m'] is not None or teth['model'] == 'none':
-            break
+        if icd['rho_m'] is not None or teth['model'] == 'none' or t.kind == 'custom' or not t.n_tethers:
+            break   # steady-state stretch is solved for the symmetric built-in formations only
         inertial_spin = psi_dot + orbit.nu_dot * math.cos(beta)    # eq 5.42
         rho_new = ic.steady_state_length(geom, masses, t.pairs, unit_len, rho_o, inertial_spin,
                                          lambda s, _t: tension(s))

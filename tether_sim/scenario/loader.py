@@ -12,7 +12,7 @@ from pathlib import Path
 import yaml
 
 from .fields import ScenarioError, check_value, validate_section
-from .schema import CONTROLLERS, FIDELITY_PRESETS, FORMATION_SCENARIO
+from .schema import CONTROLLERS, CUSTOM_BODY, CUSTOM_TETHER, FIDELITY_PRESETS, FORMATION_SCENARIO
 
 PACKAGE = 'tether_testbed'
 
@@ -144,7 +144,7 @@ def load_scenario(ref: str | dict, overrides=()) -> Scenario:
     if isinstance(ref, dict):
         name, source, raw = ref.get('name', 'inline'), 'inline', dict(ref)
         raw.pop('name', None)
-        if 'extends' in raw:
+        if raw.get('extends'):
             base = _resolve_extends(_locate(raw['extends']))
             raw = deep_merge(base, {k: v for k, v in raw.items() if k != 'extends'})
     else:
@@ -152,7 +152,8 @@ def load_scenario(ref: str | dict, overrides=()) -> Scenario:
         name, source, raw = path.stem, str(path), _resolve_extends(path)
     raw = apply_overrides(raw, overrides)
     raw.pop('extends', None)
-    return Scenario(name, validate(raw, source), source)
+    label = source + (' with --set ' + ' '.join(overrides) if overrides else '')
+    return Scenario(name, validate(raw, label), source)
 
 
 def validate(raw: dict, source: str = 'scenario') -> dict:
@@ -167,6 +168,7 @@ def validate(raw: dict, source: str = 'scenario') -> dict:
         _cross_checks(data, problems)
     if problems:
         raise ScenarioError(problems, source)
+    data.pop('extends')   # resolved by the loader; the validated scenario stands alone
     return data
 
 
@@ -179,6 +181,8 @@ def _cross_checks(d: dict, problems: list[str]) -> None:
         problems.append(f'formation.bodies: {f["bodies"]} with topology two_body; allowed: 2')
     if f['topology'] == 'ring' and f['bodies'] < 3:
         problems.append(f'formation.bodies: {f["bodies"]} for a ring; allowed: >= 3')
+    if f['topology'] == 'custom':
+        _check_custom(f, problems)
     if ic['setup'] == 'thomson' and ic['spin_rate_ratio'] is None:
         problems.append('initial_conditions.spin_rate_ratio: missing; the thomson set-up needs it')
     if ic['setup'] in ('likins_pringle', 'single_satellite_ellipse') and ic['spin_rate_ratio'] is None:
@@ -195,8 +199,8 @@ def _cross_checks(d: dict, problems: list[str]) -> None:
     if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
         problems.append(f'control.dt_s: {ctl["dt_s"]!r} is not a whole multiple of integrator.dt_s '
                         f'({integ["dt_s"]!r}); allowed: k * {integ["dt_s"]!r}, k = 1, 2, ...')
-    if d['duration_s'] / ctl['dt_s'] > 5e7:
-        problems.append(f'duration_s: {d["duration_s"]!r} is {d["duration_s"] / ctl["dt_s"]:.3g} control '
+    if d['duration'] / ctl['dt_s'] > 5e7:
+        problems.append(f'duration: {d["duration"]!r} is {d["duration"] / ctl["dt_s"]:.3g} control '
                         'steps; allowed: at most 5e7 (lengthen control.dt_s)')
     ctl['controllers'] = [_check_controller(c, i, problems) for i, c in enumerate(ctl['controllers'])]
     names = [c.get('law') for c in ctl['controllers']]
@@ -217,3 +221,29 @@ def _check_controller(c, i: int, problems: list[str]) -> dict:
     if law not in CONTROLLERS:
         return c
     return validate_section(CONTROLLERS[law], c, path, problems)
+
+
+def _check_custom(f: dict, problems: list[str]) -> None:
+    """Custom formations: body entries, and tethers that name bodies which exist."""
+    bodies = [validate_section(CUSTOM_BODY, b, f'formation.custom_bodies[{i}]', problems)
+              for i, b in enumerate(f['custom_bodies'])]
+    if len(bodies) < 2:
+        problems.append(f'formation.custom_bodies: {len(bodies)} bodies; allowed: at least 2')
+    names = [b.get('name') for b in bodies]
+    if len(set(names)) != len(names):
+        problems.append(f'formation.custom_bodies: names {names} repeat; allowed: unique names')
+    for i, b in enumerate(bodies):
+        if 'position' in b and len(b['position']) != 3:
+            problems.append(f'formation.custom_bodies[{i}].position: {b["position"]!r}; allowed: 3 numbers')
+    tethers = [validate_section(CUSTOM_TETHER, t, f'formation.custom_tethers[{i}]', problems)
+               for i, t in enumerate(f['custom_tethers'])]
+    for i, t in enumerate(tethers):
+        pair = t.get('between', [])
+        if len(pair) != 2 or pair[0] == pair[1]:
+            problems.append(f'formation.custom_tethers[{i}].between: {pair!r}; allowed: two different body names')
+            continue
+        for n in pair:
+            if n not in names:
+                problems.append(f'formation.custom_tethers[{i}].between: {n!r} is not a body of this '
+                                'formation; allowed: ' + ', '.join(map(repr, names)))
+    f['custom_bodies'], f['custom_tethers'] = bodies, tethers

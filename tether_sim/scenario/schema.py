@@ -6,7 +6,7 @@ the two in step.
 from .fields import Field
 
 TETHER_MODELS = ('tension_only', 'full_spring', 'quadratic', 'none')
-TOPOLOGIES = ('two_body', 'ring', 'hub_and_spoke', 'closed_hub_and_spoke')
+TOPOLOGIES = ('two_body', 'ring', 'hub_and_spoke', 'closed_hub_and_spoke', 'custom')
 SETUPS = ('likins_pringle', 'thomson', 'generalized', 'single_satellite_ellipse')
 LAWS = ('thruster_half_spring', 'programmed_reels', 'precession_torque', 'constant_tension')
 
@@ -24,6 +24,20 @@ FORMATION = {
                      exclusive_minimum=True),
     'hub_mass_kg': Field('number', 300.0, 'mass of the hub (hub_and_spoke topologies)', 'kg',
                          minimum=0.0, exclusive_minimum=True),
+    'custom_bodies': Field('list', [], 'topology custom: entries {name, mass_kg, position} with '
+                           'position [b1, b2, b3] in the set-up b-frame, in units of rho'),
+    'custom_tethers': Field('list', [], 'topology custom: entries {between: [name, name]}; each '
+                            'tether\'s rho_o is rho_o times its length in the geometry'),
+}
+
+CUSTOM_BODY = {
+    'name': Field('str', doc='body name, used on the wire (e.g. sat1)'),
+    'mass_kg': Field('number', doc='body mass', unit='kg', minimum=0.0, exclusive_minimum=True),
+    'position': Field('list', doc='b-frame position in units of rho', item=Field('number')),
+}
+
+CUSTOM_TETHER = {
+    'between': Field('list', doc='the two body names this tether joins', item=Field('str')),
 }
 
 TETHER = {
@@ -151,7 +165,7 @@ FORMATION_SCENARIO = {
     'extends': Field('str', None, 'preset this one starts from; its keys are overridden here'),
     'model': Field('str', 'formation', 'formation of point masses, or a rigid body (chapter IV)',
                    choices=('formation', 'rigid_body', 'semi_rigid_body')),
-    'duration_s': Field('number', 10000.0, 'simulated time', 's', minimum=0.0, exclusive_minimum=True),
+    'duration': Field('number', 10000.0, 'simulated time', 's', minimum=0.0, exclusive_minimum=True),
     'formation': FORMATION,
     'tether': TETHER,
     'orbit': ORBIT,

@@ -1,0 +1,3 @@
+description: 3 free-flying bodies from L-P initial conditions, cone 25 deg (figs 5.18-5.20)
+extends: free_flight_lp40
+initial_conditions: {cone_angle_deg: 25.0}

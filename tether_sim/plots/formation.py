@@ -1,0 +1,94 @@
+"""The standard formation figures of section 5.3: tether lengths, distance from CoM, and body
+paths relative to the CoM in the orbit and stroboscopic frames with the tethers drawn taut
+(solid black) or slack (dashed grey) at the last sample, and the local angular momentum h.
+"""
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+import numpy as np
+
+from ..core.frames import strobo_from_orbit
+from ..core.metrics import orbit_and_strobo
+from ..core.series import FormationSeries
+
+COLOURS = ('tab:red', 'tab:blue', 'tab:green', 'tab:orange', 'tab:purple', 'tab:brown', 'black')
+
+
+def _thin(n: int, max_points: int) -> np.ndarray:
+    return np.unique(np.linspace(0, n - 1, min(n, max_points)).astype(int))
+
+
+def _max_difference(t: np.ndarray, y: np.ndarray) -> float:
+    """The dissertation's 'max difference': peak-to-peak after the run's midpoint."""
+    return float(np.ptp(y[t >= 0.5 * t[-1]]))
+
+
+def _time_plot(path: Path, t, ys, labels, ylabel, title):
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for k, (y, lab) in enumerate(zip(ys, labels)):
+        ax.plot(t, y, color=COLOURS[k % len(COLOURS)], lw=0.8, label=lab)
+    ax.set_xlabel('time (s)')
+    ax.set_ylabel(ylabel)
+    ax.set_title(f'{title}\nmax difference ({labels[0]}): {_max_difference(t, ys[0]):.4f} m', fontsize=10)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc='best')
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _frame_plot(path: Path, r, h, slack_last, pairs, names, frame: str, title: str):
+    fig = plt.figure(figsize=(7, 6.5))
+    ax = fig.add_subplot(projection='3d')
+    km = 1e-3
+    for i, name in enumerate(names):
+        ax.plot(*(r[:, i].T * km), color=COLOURS[i % len(COLOURS)], lw=0.6, label=name)
+    last = r[-1] * km
+    for t, (i, j) in enumerate(pairs):
+        seg = np.stack([last[i], last[j]])
+        if slack_last[t]:
+            ax.plot(*seg.T, color='0.6', ls='--', lw=1.2)
+        else:
+            ax.plot(*seg.T, color='black', lw=1.5)
+    ax.scatter(*last.T, color=[COLOURS[i % len(COLOURS)] for i in range(len(names))], s=25)
+    span = np.abs(r * km).max()
+    hv = h[-1] / np.linalg.norm(h[-1]) * 0.8 * span
+    ax.quiver(0, 0, 0, *hv, color='magenta', lw=2)
+    ax.set_xlabel(f'{frame}1 (km)')
+    ax.set_ylabel(f'{frame}2 (km)')
+    ax.set_zlabel(f'{frame}3 (km)')
+    for set_lim in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
+        set_lim(-span, span)
+    ax.set_title(title + '\n(tethers at the last sample: black taut, grey dashed slack; magenta h)',
+                 fontsize=9)
+    ax.legend(fontsize=8, loc='upper left')
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def formation_figures(series: FormationSeries, cone_angle: float, out_dir: Path, title: str,
+                      max_points: int = 4000) -> list[Path]:
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    idx = _thin(series.size, max_points)
+    t = series.t[idx]
+    r_e, h_e, r_s = orbit_and_strobo(series, cone_angle)
+    h_s = h_e @ strobo_from_orbit(cone_angle).T
+    paths = []
+    if series.tether_length.shape[1]:
+        paths.append(_time_plot(out_dir / 'tether_length.png', t, list(series.tether_length[idx].T),
+                                list(series.tether_names), 'tether length rho_ij (m)',
+                                f'{title}: tether length vs time'))
+    radial = np.linalg.norm(r_e, axis=2)[idx]
+    paths.append(_time_plot(out_dir / 'distance_from_com.png', t, list(radial.T), list(series.body_names),
+                            'distance from CoM r_i (m)', f'{title}: distance from system CoM'))
+    slack_last = series.tether_slack[-1]
+    paths.append(_frame_plot(out_dir / 'positions_orbit_frame.png', r_e[idx], h_e[idx], slack_last,
+                             series.pairs, series.body_names, 'e', f'{title}: positions wrt CoM, orbit frame'))
+    paths.append(_frame_plot(out_dir / 'positions_strobo_frame.png', r_s[idx], h_s[idx], slack_last,
+                             series.pairs, series.body_names, 's',
+                             f'{title}: positions wrt CoM, stroboscopic frame'))
+    return paths
