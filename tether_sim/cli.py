@@ -6,7 +6,7 @@ from pathlib import Path
 
 from .scenario import ScenarioError, list_presets, load_scenario
 
-DEMO_SCENARIO = 'full_springs_lp40'
+DEMO_SCENARIO = 'half_spring_lp40'
 
 
 def _format_value(v) -> str:
@@ -18,7 +18,7 @@ def _format_value(v) -> str:
 
 
 def print_metrics(summary: dict, stream=sys.stdout) -> None:
-    stream.write(f"scenario {summary['scenario']}: {summary['steps']} steps, {summary['duration']:g} s\n")
+    stream.write(f"scenario {summary['scenario']}: {summary['steps']} steps, {summary['duration_s']:g} s\n")
     width = max(len(k) for k in summary['metrics'])
     for k, v in summary['metrics'].items():
         stream.write(f'  {k:<{width}}  {_format_value(v)}\n')

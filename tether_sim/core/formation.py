@@ -56,8 +56,8 @@ class FormationDynamics:
         r, v = y[:, 0], y[:, 1]
         d = self.incidence @ r
         dv = self.incidence @ v
-        length = np.sqrt(np.einsum('btk,btk->bt', d, d))
-        rate = np.einsum('btk,btk->bt', d, dv) / length
+        length = np.sqrt(np.vecdot(d, d))
+        rate = np.vecdot(d, dv) / length
         tension = self._tension(length, rate, rho_o, self.stiffness, self.damping)
         return TetherKinematics(d, length, rate, tension)
 

@@ -6,7 +6,7 @@ from .constants import J2, MU_EARTH, R_EARTH
 
 def point_mass(r: np.ndarray, mu: float = MU_EARTH) -> np.ndarray:
     """-mu R / |R|^3 for positions r (..., 3) in m (eq 5.47)."""
-    r2 = np.einsum('...k,...k->...', r, r)
+    r2 = np.vecdot(r, r)
     return r * (-mu * r2 ** -1.5)[..., None]
 
 
@@ -17,7 +17,7 @@ def j2_textbook(r: np.ndarray, mu: float = MU_EARTH, j2: float = J2, re: float =
     Eq 6.5 as printed drops the square on z and the 5 and 3 factors; issue 6's fidelity option
     ``seed_eq_6_5`` reproduces that form (``j2_seed_eq_6_5``).
     """
-    r2 = np.einsum('...k,...k->...', r, r)
+    r2 = np.vecdot(r, r)
     z2_r2 = r[..., 2] ** 2 / r2
     f = (-1.5 * j2 * mu * re ** 2) * r2 ** -2.5
     a = r * f[..., None]
@@ -32,7 +32,7 @@ def j2_seed_eq_6_5(r: np.ndarray, mu: float = MU_EARTH, j2: float = J2, re: floa
     Kept only to reproduce the published numbers; the z / r^2 term is evaluated in km as the
     MATLAB code did, since in SI it would be a different (equally wrong) number.
     """
-    r2 = np.einsum('...k,...k->...', r, r)
+    r2 = np.vecdot(r, r)
     z_km_over_r2_km = (r[..., 2] / 1e3) / (r2 / 1e6)
     f = (-1.5 * j2 * mu * re ** 2) * r2 ** -2.5 * (1.0 - z_km_over_r2_km)
     return r * f[..., None]

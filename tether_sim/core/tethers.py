@@ -45,19 +45,19 @@ class TetherLaw:
         full = models == 'full_spring'
         quad = models == 'quadratic'
         active = (models != 'none').astype(float)
-        any_quad, all_full, any_full = quad.any(), full.all(), full.any()
+        any_quad, all_full, any_full = bool(quad.any()), bool(full.all()), bool(full.any())
         seed = self.damper_law == 'seed_code'
 
         def tension(length, rate, rho_o, k, c):
             s = length - rho_o
             spring = k * s * np.where(quad, s, 1.0) if any_quad else k * s
             c_eff = c * (length * 1e-3) ** 2 if seed else c
-            damper = c_eff * rate
             if all_full:
-                return (spring + damper) * active
+                return (spring + c_eff * rate) * active
             taut = s >= 0.0
-            gate_spring = taut | full if any_full else taut
-            gate_damper = (taut & (rate > 0.0)) | full if any_full else taut & (rate > 0.0)
-            return (spring * gate_spring + damper * gate_damper) * active
+            if not any_full:   # the damper pulls only while stretching (eq 5.49)
+                return (spring + c_eff * np.maximum(rate, 0.0)) * taut * active
+            damper = c_eff * np.where(full, rate, np.maximum(rate, 0.0))
+            return (spring + damper) * (taut | full) * active
 
         return tension

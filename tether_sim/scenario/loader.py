@@ -6,6 +6,7 @@ may ``extends:`` another; `--set key.path=value` overrides apply last, values pa
 import copy
 import math
 import os
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,6 +16,19 @@ from .fields import ScenarioError, check_value, validate_section
 from .schema import CONTROLLERS, CUSTOM_BODY, CUSTOM_TETHER, FIDELITY_PRESETS, FORMATION_SCENARIO
 
 PACKAGE = 'tether_testbed'
+
+
+class _Loader(yaml.SafeLoader):
+    """YAML 1.1 reads 1e6 as a string; scenario authors mean a number."""
+
+
+_Loader.add_implicit_resolver(
+    'tag:yaml.org,2002:float',
+    re.compile(r'^[-+]?(?:[0-9][0-9_]*)(?:\.[0-9_]*)?[eE][-+]?[0-9]+$'), list('-+0123456789'))
+
+
+def yaml_load(text: str):
+    return yaml.load(text, Loader=_Loader)
 
 
 def config_dir() -> Path:
@@ -58,7 +72,7 @@ class Scenario:
 
 def _read_yaml(path: Path) -> dict:
     try:
-        data = yaml.safe_load(path.read_text())
+        data = yaml_load(path.read_text())
     except yaml.YAMLError as e:
         raise ScenarioError([f'not valid YAML: {e}'], str(path)) from None
     if data is None:
@@ -112,7 +126,7 @@ def parse_override(text: str) -> tuple[list[str], object]:
     if not parts:
         raise ScenarioError([f'--set {text!r}: empty key'], 'override')
     try:
-        value = yaml.safe_load(raw)
+        value = yaml_load(raw)
     except yaml.YAMLError:
         value = raw
     return parts, value

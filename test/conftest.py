@@ -1,0 +1,18 @@
+"""Shared fixtures. Long physics runs are cached per session: several tests read one run."""
+import functools
+
+import pytest
+
+from tether_sim.runner import run_formation
+from tether_sim.scenario import load_scenario
+
+
+@functools.lru_cache(maxsize=None)
+def _run(name: str, overrides: tuple = ()):
+    return run_formation(load_scenario(name, list(overrides)))
+
+
+@pytest.fixture(scope='session')
+def run():
+    """run(name, *overrides) -> RunResult, computed once per session."""
+    return lambda name, *overrides: _run(name, tuple(overrides))
