@@ -1,0 +1,1 @@
+"""Pure control laws: an object with ``command(snapshot) -> Command``; no rclpy."""
