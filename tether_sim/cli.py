@@ -26,9 +26,9 @@ def print_metrics(summary: dict, stream=sys.stdout) -> None:
 
 def cmd_run(args) -> int:
     from .outputs import summary, write_outputs
-    from .runner import run_formation
+    from .runner import run
     scenario = load_scenario(args.scenario, args.set)
-    result = run_formation(scenario, progress=not args.quiet)
+    result = run(scenario, progress=not args.quiet)
     out = Path(args.out or Path('runs') / scenario.name)
     paths = write_outputs(result, out, plots=not args.no_plots)
     s = summary(result) | {'outputs': paths}
@@ -51,6 +51,17 @@ def cmd_scenarios(args) -> int:
     width = max(len(n) for n in presets)
     for name, desc in presets.items():
         print(f'{name:<{width}}  {desc}')
+    return 0
+
+
+def cmd_lp_stability(args) -> int:
+    from .analysis.lp_stability import format_report, stability_report
+    report = stability_report(args.ratio)
+    if args.json:
+        json.dump(report, sys.stdout)
+        sys.stdout.write('\n')
+    else:
+        sys.stdout.write(format_report(report) + '\n')
     return 0
 
 
@@ -83,6 +94,13 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser('scenarios', help='list the preset scenarios, one line each')
     s.add_argument('--schema', action='store_true', help='print the scenario schema as Markdown')
     s.set_defaults(func=cmd_scenarios)
+
+    lp = sub.add_parser('lp-stability', help='appendix A stability of conical Likins-Pringle equilibria',
+                        description='Boundary cone angles and stable ranges of the conical L-P equilibrium '
+                        'of an axisymmetric body with moment-of-inertia ratio C/A (conditions A.21, A.22, A.25).')
+    lp.add_argument('--ratio', type=float, required=True, metavar='K', help='C/A, e.g. 2 for a flat ring')
+    lp.add_argument('--json', action='store_true', help='print the report as JSON')
+    lp.set_defaults(func=cmd_lp_stability)
 
     d = sub.add_parser('demo', help=f'run the demo scenario ({DEMO_SCENARIO}) and say where its plots are')
     d.add_argument('--out', help='output directory (default runs/demo)')

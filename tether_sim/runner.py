@@ -7,9 +7,13 @@ import sys
 import time
 from dataclasses import dataclass
 
+import numpy as np
+
 from tether_control.laws.factory import build_laws
+from tether_control.laws.precession_torque import DeltaVLedger
 
 from .core import metrics as formation_metrics
+from .core.rigid import RigidBodyRun, build_from_config, run_from_config
 from .core.series import FormationSeries
 from .core.simulation import FormationSetup, FormationSimulation
 from .scenario import Scenario
@@ -19,10 +23,14 @@ from .scenario.build import build_formation
 @dataclass
 class RunResult:
     scenario: Scenario
-    setup: FormationSetup
-    series: FormationSeries
+    setup: FormationSetup | None     # formation runs only
+    series: FormationSeries | RigidBodyRun
     metrics: dict
     wall_s: float
+
+    @property
+    def steps(self) -> int:
+        return len(self.series.t) - 1
 
 
 class Progress:
@@ -67,3 +75,39 @@ def run_formation(scenario: Scenario, progress: bool = False) -> RunResult:
     wall = time.perf_counter() - t0
     m = formation_metrics.compute(series, setup.cone_angle, setup.nu_dot, setup.control_dt)
     return RunResult(scenario, setup, series, m, wall)
+
+
+def run_rigid(scenario: Scenario, progress: bool = False) -> RunResult:
+    """Rigid/semi-rigid body: one adaptive run, or the control loop when laws are named."""
+    t0 = time.perf_counter()
+    laws = build_laws(scenario)
+    if not laws:
+        run, metrics = run_from_config(scenario.data)
+        return RunResult(scenario, None, run, metrics, time.perf_counter() - t0)
+    sim = build_from_config(scenario.data)
+    entries = scenario['control']['controllers']
+    ledgers = [DeltaVLedger(e['disk_radius_m'], e['disk_mass_kg']) for e in entries
+               if e['law'] == 'precession_torque']
+    ts, xs = [sim.t], [sim.x]
+    snap = sim.snapshot()
+    bar = Progress(sim.n_steps, scenario.name, progress)
+    while not sim.done:
+        commands = [law.command(snap) for law in laws]
+        for ledger, c in zip(ledgers, commands):
+            ledger.add(c, sim.control_dt)
+        sim.apply(commands)
+        snap = sim.advance()
+        ts.append(sim.t)
+        xs.append(sim.x)
+        bar.update(sim.step)
+    bar.finish()
+    run = RigidBodyRun.from_states(sim.params, np.array(ts), np.array(xs))
+    metrics = run.metrics() | {'delta_v_total_m_s': sum(ledger.total_m_s for ledger in ledgers)}
+    return RunResult(scenario, None, run, metrics, time.perf_counter() - t0)
+
+
+def run(scenario: Scenario, progress: bool = False) -> RunResult:
+    """Run any scenario in-process."""
+    if scenario['model'] == 'formation':
+        return run_formation(scenario, progress)
+    return run_rigid(scenario, progress)

@@ -9,6 +9,11 @@ J2 = 0.1082626925638815e-2         # listing F.3
 DU = R_EARTH
 KM = 1.0e3
 
+# Chapter IV's rigid-body work (listing F.1, Table 4.1) used slightly different values; its
+# published numbers (Table 4.1's R, Tables 6.3-6.6) only match with these.
+MU_EARTH_F1 = 3.986004418e14      # m^3/s^2, listing F.1
+R_EARTH_F1 = 6378145.0            # m, 1 DU of chapter IV: 3,000 km altitude is R = 9,378,145 m
+
 
 def circular_speed(radius_m: float, mu: float = MU_EARTH) -> float:
     """Speed of a circular orbit of the given radius."""

@@ -39,7 +39,7 @@ class RigidBodySnapshot:
     t: float                        # s
     position: np.ndarray            # (3,) m, inertial position of the body's CoM
     velocity: np.ndarray            # (3,) m/s
-    euler_313: np.ndarray           # (3,) rad, 3-1-3 angles (phi, theta, psi) of body wrt orbit frame (eq 4.28)
+    euler_313: np.ndarray           # (3,) rad, 3-1-3 angles (phi, theta, psi) of body wrt inertial frame (eq 4.28)
     omega_body: np.ndarray          # (3,) rad/s, inertial angular velocity in body axes
     quaternion_ib: np.ndarray       # (4,) x, y, z, w: rotation body -> inertial
     angular_momentum: np.ndarray    # (3,) kg m^2/s, inertial H of the whole body (rotors included)

@@ -1,5 +1,6 @@
 """docs/scenarios.md, generated from the schema so that the two cannot drift apart."""
 from .fields import REQUIRED, Field
+from .rigid import RIGID_SCENARIO
 from .schema import CONTROLLERS, FIDELITY_PRESETS, FORMATION_SCENARIO
 
 HEADER = """# Scenario files
@@ -37,6 +38,10 @@ def schema_markdown() -> str:
     lines = [HEADER, '## Formation scenarios (`model: formation`)', '',
              '| key | allowed | default | meaning |', '|---|---|---|---|']
     lines += _rows(FORMATION_SCENARIO)
+    lines += ['', '## Rigid and semi-rigid body scenarios (`model: rigid_body | semi_rigid_body`)', '',
+              'See docs/rigid_body.md for the model.', '',
+              '| key | allowed | default | meaning |', '|---|---|---|---|']
+    lines += _rows(RIGID_SCENARIO)
     lines += ['', '## Controllers (`control.controllers` entries)', '']
     for law, schema in CONTROLLERS.items():
         lines += [f'### `law: {law}`', '', '| key | allowed | default | meaning |', '|---|---|---|---|']

@@ -31,6 +31,7 @@ class Field:
     exclusive_maximum: bool = False
     hint: Callable[[Any], str | None] | None = None   # catches easy unit mistakes
     item: 'Field | None' = None            # for lists of scalars
+    also: tuple = ()                       # words accepted besides a number, e.g. 'likins_pringle'
 
     def allowed(self) -> str:
         if self.choices is not None:
@@ -43,7 +44,8 @@ class Field:
         kind = {'number': 'a number', 'int': 'an integer', 'bool': 'true or false',
                 'str': 'a string', 'list': 'a list', 'dict': 'a mapping'}[self.kind]
         text = kind + (' ' + ' and '.join(parts) if parts else '')
-        return text + (f' ({self.unit})' if self.unit else '')
+        text += f' ({self.unit})' if self.unit else ''
+        return text + ''.join(f' or {w!r}' for w in self.also)
 
 
 def _type_ok(kind: str, value) -> bool:
@@ -56,8 +58,8 @@ def _type_ok(kind: str, value) -> bool:
 
 def check_value(f: Field, value, path: str, problems: list[str]):
     """Validate one scalar or list value; returns it (ints promoted to float for numbers)."""
-    if value is None and f.default is None:
-        return None
+    if (value is None and f.default is None) or (isinstance(value, str) and value in f.also):
+        return value
     if not _type_ok(f.kind, value):
         problems.append(f'{path}: {value!r} has the wrong type; allowed: {f.allowed()}')
         return value

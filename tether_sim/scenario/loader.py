@@ -12,8 +12,9 @@ from pathlib import Path
 
 import yaml
 
-from .fields import ScenarioError, check_value, validate_section
-from .schema import CONTROLLERS, CUSTOM_BODY, CUSTOM_TETHER, FIDELITY_PRESETS, FORMATION_SCENARIO
+from .controllers import check_controllers
+from .fields import ScenarioError, validate_section
+from .schema import CUSTOM_BODY, CUSTOM_TETHER, FIDELITY_PRESETS, FORMATION_SCENARIO
 
 PACKAGE = 'tether_testbed'
 
@@ -216,25 +217,11 @@ def _cross_checks(d: dict, problems: list[str]) -> None:
     if d['duration'] / ctl['dt_s'] > 5e7:
         problems.append(f'duration: {d["duration"]!r} is {d["duration"] / ctl["dt_s"]:.3g} control '
                         'steps; allowed: at most 5e7 (lengthen control.dt_s)')
-    ctl['controllers'] = [_check_controller(c, i, problems) for i, c in enumerate(ctl['controllers'])]
-    names = [c.get('law') for c in ctl['controllers']]
-    if len(set(names)) != len(names):
-        problems.append(f'control.controllers: {names} names a law twice; allowed: each law once')
+    ctl['controllers'] = check_controllers(ctl['controllers'], problems)
     fid = d['fidelity']
     for k, v in FIDELITY_PRESETS[fid['preset']].items():
         if fid[k] is None:
             fid[k] = v
-
-
-def _check_controller(c, i: int, problems: list[str]) -> dict:
-    path = f'control.controllers[{i}]'
-    if not isinstance(c, dict) or 'law' not in c:
-        problems.append(f'{path}: {c!r} should be a mapping with a law: key; laws: ' + ', '.join(CONTROLLERS))
-        return c if isinstance(c, dict) else {}
-    law = check_value(CONTROLLERS['thruster_half_spring']['law'], c['law'], f'{path}.law', problems)
-    if law not in CONTROLLERS:
-        return c
-    return validate_section(CONTROLLERS[law], c, path, problems)
 
 
 def _check_custom(f: dict, problems: list[str]) -> None:
