@@ -39,6 +39,10 @@ def cmd_run(args) -> int:
         print_metrics(s)
         print(f'outputs in {out}/ (series.npz, metrics.json, scenario.yaml'
               + (', plots/*.png)' if 'plots' in paths else ')'))
+    if result.diverged is not None:
+        sys.stderr.write(f'error: run stopped early: {result.diverged}\n'
+                         f'results up to t = {result.series.t[-1]:g} s are in {out}/\n')
+        return 3
     return 0
 
 

@@ -19,9 +19,15 @@ RIGID_FIELDS = ('t', 'states', 'euler_313', 'omega_body', 'omega_inertial', 'H_b
 
 def summary(result: RunResult) -> dict:
     """The run summary: the JSON object of `tether run --json` and of the monitor node."""
-    return {'scenario': result.scenario.name, 'model': result.scenario['model'],
-            'duration_s': float(result.series.t[-1]), 'steps': result.steps,
-            'metrics': result.metrics}
+    out = {'scenario': result.scenario.name, 'model': result.scenario['model'],
+           'duration_s': float(result.series.t[-1]), 'steps': result.steps,
+           'metrics': result.metrics}
+    if result.rejected_commands:
+        out['rejected_commands'] = result.rejected_commands
+    if result.diverged is not None:
+        out['diverged'] = {'t_s': result.diverged.t, 'where': result.diverged.where,
+                           'message': str(result.diverged)}
+    return out
 
 
 def save_series(path: Path, series: FormationSeries, scenario_data: dict, cone_angle: float,

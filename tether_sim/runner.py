@@ -13,6 +13,8 @@ from tether_control.laws.factory import build_laws
 from tether_control.laws.precession_torque import DeltaVLedger
 
 from .core import metrics as formation_metrics
+from .core.command_guard import CommandGuard
+from .core.health import RunDiverged
 from .core.rigid import RigidBodyRun, build_from_config, run_from_config
 from .core.series import FormationSeries
 from .core.simulation import FormationSetup, FormationSimulation
@@ -27,6 +29,8 @@ class RunResult:
     series: FormationSeries | RigidBodyRun
     metrics: dict
     wall_s: float
+    diverged: RunDiverged | None = None   # set when the run stopped early; results go up to then
+    rejected_commands: dict | None = None  # command-guard counts per kind
 
     @property
     def steps(self) -> int:
@@ -56,25 +60,33 @@ class Progress:
             sys.stderr.write('\n')
 
 
+def _warn(kind: str, text: str) -> None:
+    sys.stderr.write(f'warning: {text} [{kind}; counted from now on]\n')
+
+
 def run_formation(scenario: Scenario, progress: bool = False) -> RunResult:
     setup = build_formation(scenario)
-    sim = FormationSimulation(setup)
+    sim = FormationSimulation(setup, CommandGuard(report=_warn))
     laws = build_laws(scenario)
     snap = sim.snapshot()
     series = FormationSeries.for_snapshot(snap, capacity=setup.n_steps + 1)
     bar = Progress(setup.n_steps, scenario.name, progress)
     t0 = time.perf_counter()
-    while not sim.done:
-        commands = [law.command(snap) for law in laws]
-        sim.apply(commands)
-        series.append(snap, sim.applied_thrust)
-        snap = sim.advance()
-        bar.update(sim.step)
-    series.append(snap)
+    diverged = None
+    try:
+        while not sim.done:
+            commands = [law.command(snap) for law in laws]
+            sim.apply(commands)
+            series.append(snap, sim.applied_thrust)
+            snap = sim.advance()
+            bar.update(sim.step)
+        series.append(snap)
+    except RunDiverged as e:
+        diverged = e
     bar.finish()
     wall = time.perf_counter() - t0
     m = formation_metrics.compute(series, setup.cone_angle, setup.nu_dot, setup.control_dt)
-    return RunResult(scenario, setup, series, m, wall)
+    return RunResult(scenario, setup, series, m, wall, diverged, dict(sim.guard.counts))
 
 
 def run_rigid(scenario: Scenario, progress: bool = False) -> RunResult:

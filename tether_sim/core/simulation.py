@@ -8,6 +8,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import health
+from .command_guard import CommandGuard
 from .formation import FormationDynamics
 from .integrators import rk4_step
 from .snapshot import Command, FormationSnapshot
@@ -29,13 +31,15 @@ class FormationSetup:
     cone_angle: float             # beta_o, rad: defines the strobo frame (eq 5.68)
     nu_dot: float                 # reference orbit rate, rad/s
     thrust_limit_n: float = np.inf
+    max_stretch_ratio: float = np.inf   # a tether longer than this times rho_o ends the run
 
 
 class FormationSimulation:
     """State, time and actuator bookkeeping of one formation run (a batch of one)."""
 
-    def __init__(self, setup: FormationSetup):
+    def __init__(self, setup: FormationSetup, guard: CommandGuard | None = None):
         self.setup = setup
+        self.guard = guard or CommandGuard()
         self.dynamics = setup.dynamics
         self.substeps = int(round(setup.control_dt / setup.dt))
         self.reset()
@@ -74,19 +78,17 @@ class FormationSimulation:
         """Take the commands for the coming intervals (one Command, a list, a dict, or None).
 
         Thrusts of all commands add up per body and each body's total is clamped to the
-        actuator limit; reel set-points are adopted (never below zero).
+        actuator limit; reel set-points are adopted. Malformed values are rejected by the
+        command guard, which counts them (``self.guard.counts``).
         """
         n = self.setup.masses.size
         thrust = np.zeros((n, 3))
         for c in _as_list(commands):
-            if c.thrust is not None:
-                thrust += np.asarray(c.thrust, float).reshape(n, 3)
+            if c.thrust is not None and (t := self.guard.thrust(c.thrust, n)) is not None:
+                thrust += t
             if c.unstretched_length is not None:
-                self.rho_o[0] = np.maximum(np.asarray(c.unstretched_length, float), 0.0)
-        mag = np.linalg.norm(thrust, axis=1)
-        over = mag > self.setup.thrust_limit_n
-        thrust[over] *= (self.setup.thrust_limit_n / mag[over])[:, None]
-        self.applied_thrust = thrust
+                self.rho_o[0] = self.guard.unstretched_length(c.unstretched_length, self.rho_o[0])
+        self.applied_thrust = self.guard.clamp(thrust, self.setup.thrust_limit_n)
 
     def advance(self) -> FormationSnapshot:
         """Integrate one control interval holding the applied commands (zero-order hold)."""
@@ -100,7 +102,15 @@ class FormationSimulation:
         self.y = y
         self.step += 1
         self.t = self.step * self.setup.control_dt
-        return self.snapshot()
+        snap = self.snapshot()
+        health.check(self.t, y[0], snap.tether_length, snap.unstretched_length, self.body_names,
+                     self.tether_names, self.setup.max_stretch_ratio, self._likely_cause)
+        return snap
+
+    def _likely_cause(self) -> str:
+        d = self.dynamics
+        return health.likely_cause(d.stiffness[0], self.setup.masses, self.setup.topology.pairs,
+                                   self.tether_names, self.setup.dt)
 
 
 def _as_list(commands) -> list[Command]:

@@ -75,7 +75,8 @@ def build_formation(scenario: Scenario) -> FormationSetup:
         topology=t, masses=masses, dynamics=dyn, unstretched_length=rho_o, initial_state=state,
         dt=d['integrator']['dt_s'], control_dt=ctl['dt_s'],
         n_steps=int(round(d['duration'] / ctl['dt_s'])), cone_angle=beta, nu_dot=orbit.nu_dot,
-        thrust_limit_n=ctl['thrust_limit_n'])
+        thrust_limit_n=ctl['thrust_limit_n'],
+        max_stretch_ratio=teth['max_stretch_ratio'] if teth['model'] != 'none' else np.inf)
 
 
 def _initial_state(d, t, masses, geom, unit_len, orbit, beta) -> np.ndarray:

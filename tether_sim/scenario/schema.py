@@ -47,6 +47,9 @@ TETHER = {
                        minimum=0.0),
     'damping_n_s_per_m': Field('number', 0.05, 'mu_d, damper coefficient (eq 5.49)', 'N s/m',
                                minimum=0.0),
+    'max_stretch_ratio': Field('number', 5.0, 'a tether longer than this times rho_o stops the run '
+                               '(formation broken, or the integration diverging)', minimum=1.0,
+                               exclusive_minimum=True),
     'unstretched_length_m': Field('number', 10000.0, 'rho_o, the unstretched length of the tethers '
                                   '(ring tethers of closed hub-and-spoke use the chord)', 'm',
                                   minimum=0.0, exclusive_minimum=True, hint=_km_hint),
