@@ -1,0 +1,1 @@
+"""MCAP recording of a run: writer, reader and definitions, with no rclpy (nodes use them)."""
