@@ -1,4 +1,4 @@
-"""Full ``ros2msg`` definition texts, as rosbag2 stores them in an MCAP schema record.
+"""Interface types by name: their full ``ros2msg`` text (as rosbag2 stores it) and class.
 
 The text of a type is its own .msg file, then, for every type it depends on (depth first, each
 once, in sorted order), a newline, a line of 80 '=', a line ``MSG: <name>`` and that type's .msg
@@ -114,3 +114,12 @@ def leads_with_stamp(type_name: str) -> bool:
         return False
     package = split_type_name(type_name)[0]
     return leads_with_stamp(first if '/' in first else f'{package}/{first}')
+
+
+def message_class(type_name: str) -> type:
+    """The generated Python class of an interface type (imports its package, not rclpy)."""
+    package, namespace, name = split_type_name(type_name)
+    try:
+        return getattr(importlib.import_module(f'{package}.{namespace}'), name)
+    except (ImportError, AttributeError) as exc:
+        raise MessageDefinitionNotFound(f'no Python message class for {type_name}') from exc

@@ -1,0 +1,51 @@
+"""Per-topic counts of what a node published, declared to the recorder so it can report losses.
+
+A recorder only sees what reached it; what was published is known only to the publishers.
+Each publishing node that wants its topics checked keeps a :class:`PublishedCounter`, sends
+messages through it and calls :meth:`PublishedCounter.declare` (at least once, after its last
+message). The declaration is a diagnostic_msgs/DiagnosticArray on ``/recorder/published_counts``
+with one status named after the node whose values are (topic, cumulative count). It is
+reliable and transient-local, so a recorder that joins late still receives the last one.
+"""
+from __future__ import annotations
+
+from collections import Counter
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+TOPIC = '/recorder/published_counts'
+QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+class PublishedCounter:
+    def __init__(self, node):
+        self._node = node
+        self._counts: Counter[str] = Counter()
+        self._publisher = node.create_publisher(DiagnosticArray, TOPIC, QOS)
+
+    def publish(self, publisher, message) -> None:
+        """Publish ``message`` and count it against the publisher's topic."""
+        publisher.publish(message)
+        self._counts[publisher.topic_name] += 1
+
+    def declare(self) -> None:
+        status = DiagnosticStatus(
+            level=DiagnosticStatus.OK, name=self._node.get_fully_qualified_name(),
+            message='published message counts',
+            values=[KeyValue(key=topic, value=str(n)) for topic, n in sorted(self._counts.items())])
+        array = DiagnosticArray(status=[status])
+        array.header.stamp = self._node.get_clock().now().to_msg()
+        self._publisher.publish(array)
+
+    @property
+    def publisher(self):
+        """The declaration publisher (e.g. to ``wait_for_all_acked`` before exiting)."""
+        return self._publisher
+
+
+def declared_counts(array: DiagnosticArray) -> dict[str, dict[str, int]]:
+    """node name -> {topic: count} from one declaration message."""
+    return {status.name: {kv.key: int(kv.value) for kv in status.values}
+            for status in array.status}

@@ -1,0 +1,236 @@
+"""Recorder node: every topic of the graph, as serialized CDR, into one MCAP file.
+
+Topics are found by polling the graph (so ones that appear later are recorded too) and
+subscribed raw, with reliability and durability adapted to what the publishers offer, as
+rosbag2 does. log_time is the node's sim time (use_sim_time, /clock) when the message is taken.
+
+Parameters: ``output`` (MCAP path, required), ``scenario`` (the resolved scenario as JSON/YAML
+text, stored in the metadata record), ``chunk_size`` (bytes before compression),
+``max_chunk_age`` (wall seconds after which a partly filled chunk is written anyway, so slow
+runs are crash safe too), ``report`` (JSON path; default ``<output>.counts.json``).
+
+SIGINT and SIGTERM: stop taking new work, drain what has arrived, finish the file (summary,
+indexes), write the report, exit 0. A write error (e.g. disk full) stops the recording with a
+message; what was written stays readable, and the exit status is 1.
+"""
+from __future__ import annotations
+
+import json
+import signal
+import sys
+import time
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
+from rclpy.signals import SignalHandlerOptions
+
+from tether_sim.nodes import published_counts
+from tether_sim.recording import msg_definitions, qos_yaml
+from tether_sim.recording.metadata import METADATA_NAME, recording_metadata
+from tether_sim.recording.writer import DEFAULT_CHUNK_SIZE, RecordingWriter
+
+DISCOVERY_PERIOD_S = 0.1  # wall seconds between graph polls
+_IDLE_SPINS_TO_DRAIN = 3
+
+
+def request_qos(endpoints) -> QoSProfile:
+    """A subscription QoS that matches every publisher (rosbag2's adapt_request_to_offers).
+
+    KEEP_ALL, so a slow recorder applies back-pressure to reliable publishers instead of
+    overwriting messages it has not taken yet.
+    """
+    offers = [e.qos_profile for e in endpoints]
+    reliable = all(q.reliability == ReliabilityPolicy.RELIABLE for q in offers)
+    latched = all(q.durability == DurabilityPolicy.TRANSIENT_LOCAL for q in offers)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_ALL,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+class Recorder(Node):
+    def __init__(self):
+        super().__init__('recorder')
+        self.set_parameters([Parameter('use_sim_time', Parameter.Type.BOOL, True)])
+        self.output = self.declare_parameter('output', '').value
+        if not self.output:
+            raise ValueError('parameter "output" (the MCAP path) is required')
+        scenario = self.declare_parameter('scenario', '{}').value
+        chunk_size = self.declare_parameter('chunk_size', DEFAULT_CHUNK_SIZE).value
+        self._max_chunk_age = self.declare_parameter('max_chunk_age', 2.0).value
+        self.report_path = (self.declare_parameter('report', '').value
+                            or f'{self.output}.counts.json')
+        self._writer = RecordingWriter(self.output, chunk_size=chunk_size,
+                                       metadata={METADATA_NAME: recording_metadata(scenario)})
+        self.failure: str | None = None
+        self._channels: dict[str, int] = {}
+        self._types: dict[str, str] = {}
+        self._recorded: dict[str, int] = {}
+        self._skipped: dict[str, str] = {}
+        self._declared: dict[str, dict[str, int]] = {}
+        self._next_discovery = 0.0
+        self._last_flush = time.monotonic()
+        self.create_subscription(DiagnosticArray, published_counts.TOPIC, self._on_declaration,
+                                 QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
+                                            durability=DurabilityPolicy.TRANSIENT_LOCAL))
+
+    @property
+    def messages_recorded(self) -> int:
+        return sum(self._recorded.values())
+
+    # -- topics --------------------------------------------------------------------------
+
+    def discover(self) -> None:
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._channels or topic in self._skipped:
+                continue
+            publishers = self.get_publishers_info_by_topic(topic)
+            if publishers:  # QoS can only be adapted to offers that exist
+                self._subscribe(topic, types, publishers)
+
+    def _subscribe(self, topic: str, types: list[str], publishers) -> None:
+        type_name = types[0]
+        if len(types) > 1:
+            self.get_logger().warning(f'{topic} has several types {types}; recording {type_name}')
+        try:
+            message_type = msg_definitions.message_class(type_name)
+            channel = self._writer.add_channel(
+                topic, type_name, qos_yaml.dump([p.qos_profile for p in publishers]),
+                str(publishers[0].topic_type_hash))
+        except msg_definitions.MessageDefinitionNotFound as exc:
+            self._skipped[topic] = str(exc)
+            self.get_logger().error(f'not recording {topic}: {exc}')
+            return
+        except OSError as exc:
+            self._fail(exc)
+            return
+        self._channels[topic] = channel
+        self._types[topic] = type_name
+        self._recorded[topic] = 0
+        self.create_subscription(
+            message_type, topic, lambda data, t=topic, c=channel: self._on_message(t, c, data),
+            request_qos(publishers), raw=True)
+
+    # -- callbacks -----------------------------------------------------------------------
+
+    def _on_message(self, topic: str, channel: int, data: bytes) -> None:
+        if self.failure is not None:
+            return
+        try:
+            self._writer.write(channel, data, self.get_clock().now().nanoseconds)
+        except OSError as exc:
+            self._fail(exc)
+            return
+        self._recorded[topic] += 1
+
+    def _on_declaration(self, array: DiagnosticArray) -> None:
+        self._declared.update(published_counts.declared_counts(array))
+
+    def _fail(self, exc: OSError) -> None:
+        self.failure = f'writing {self.output} failed: {exc.strerror or exc}'
+        self.get_logger().error(f'{self.failure}; recording stopped, what was written is readable')
+
+    # -- running -------------------------------------------------------------------------
+
+    def housekeeping(self) -> None:
+        now = time.monotonic()
+        if now >= self._next_discovery:
+            self._next_discovery = now + DISCOVERY_PERIOD_S
+            self.discover()
+        if self.failure is None and now - self._last_flush >= self._max_chunk_age:
+            self._last_flush = now
+            try:
+                self._writer.flush()
+            except OSError as exc:
+                self._fail(exc)
+
+    def drain(self, executor) -> None:
+        """Take what has already arrived; done after a few spins that recorded nothing."""
+        idle = 0
+        while idle < _IDLE_SPINS_TO_DRAIN and self.failure is None:
+            before = self.messages_recorded
+            executor.spin_once(timeout_sec=0.05)
+            idle = idle + 1 if self.messages_recorded == before else 0
+
+    def finish(self) -> dict:
+        """Close the file and return the report (also written as JSON)."""
+        try:
+            self._writer.close()
+        except OSError as exc:
+            self._fail(exc)
+        published: dict[str, int] = {}
+        for counts in self._declared.values():
+            for topic, n in counts.items():
+                published[topic] = published.get(topic, 0) + n
+        topics = {topic: {'type': self._types.get(topic, ''),
+                          'recorded': self._recorded.get(topic, 0),
+                          'published': published.get(topic)}
+                  for topic in sorted(set(self._recorded) | set(published))}
+        report = {
+            'output': self.output,
+            'finished': self.failure is None,
+            'error': self.failure,
+            'topics': topics,
+            'lost': {t: c['published'] - c['recorded'] for t, c in topics.items()
+                     if c['published'] is not None and c['published'] != c['recorded']},
+            'skipped': self._skipped,
+        }
+        with open(self.report_path, 'w') as stream:
+            json.dump(report, stream, indent=2)
+        return report
+
+
+def format_report(report: dict) -> str:
+    lines = [f'recording {report["output"]}: '
+             + ('finished' if report['finished'] else f'NOT finished: {report["error"]}')]
+    for topic, c in report['topics'].items():
+        published = '?' if c['published'] is None else c['published']
+        lines.append(f'  {topic:<40} recorded {c["recorded"]:>8}  published {published:>8}')
+    lines += [f'  LOST {n} messages on {t}' for t, n in report['lost'].items()]
+    lines += [f'  skipped {t}: {why}' for t, why in report['skipped'].items()]
+    return '\n'.join(lines)
+
+
+class _StopRequest:
+    """SIGINT/SIGTERM set a flag, so the loop stops between messages, never inside a write."""
+
+    def __init__(self):
+        self.requested = False
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(signum, self._request)
+
+    def _request(self, signum, frame) -> None:
+        self.requested = True
+
+
+def main(args=None) -> int:
+    stop = _StopRequest()
+    with rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO):
+        try:
+            node = Recorder()
+        except (ValueError, OSError) as exc:
+            print(f'recorder: {exc}', file=sys.stderr)
+            return 2
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        try:
+            node.get_logger().info(f'recording every topic to {node.output}')
+            while not stop.requested and node.failure is None:
+                executor.spin_once(timeout_sec=0.05)
+                node.housekeeping()
+            node.drain(executor)
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        finally:
+            report = node.finish()
+            print(format_report(report), flush=True)
+            node.destroy_node()
+    return 0 if report['finished'] else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
