@@ -195,6 +195,22 @@ def format_report(report: dict) -> str:
     return '\n'.join(lines)
 
 
+def recorder_arguments(output: str, scenario: dict | None = None, **parameters) -> list[str]:
+    """``--ros-args`` for this node (e.g. for ``tether launch --record``).
+
+    Parameter values are parsed as YAML, so the scenario JSON goes in as a single-quoted
+    YAML string, or it would be read as a mapping and rejected.
+    """
+    values = {'output': str(output), **parameters}
+    if scenario is not None:
+        values['scenario'] = json.dumps(scenario)
+    args = ['--ros-args']
+    for name, value in values.items():
+        text = "'" + value.replace("'", "''") + "'" if isinstance(value, str) else str(value)
+        args += ['-p', f'{name}:={text}']
+    return args
+
+
 class _StopRequest:
     """SIGINT/SIGTERM set a flag, so the loop stops between messages, never inside a write."""
 
