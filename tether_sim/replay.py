@@ -65,12 +65,13 @@ class _Pacer:
 
 def _replay_into(node: Node, reader: RecordingReader, rate: float, topics,
                  wait_for_subscribers: bool, result: ReplayResult) -> None:
-    def await_subscriber(publisher):
-        while wait_for_subscribers and publisher.get_subscription_count() == 0:
+    def await_matched(publisher, at_least: int) -> None:
+        # Matched with every subscription the graph knows of (and with ``at_least`` of them).
+        while wait_for_subscribers and publisher.get_subscription_count() < max(
+                at_least, node.count_subscribers(publisher.topic_name)):
             time.sleep(0.05)
 
     clock = node.create_publisher(Clock, CLOCK_TOPIC, 10)
-    await_subscriber(clock)
     publishers = {}
     pacer = _Pacer(rate)
     last_clock = None
@@ -83,7 +84,8 @@ def _replay_into(node: Node, reader: RecordingReader, rate: float, topics,
             publisher = publishers[message.topic] = node.create_publisher(
                 msg_definitions.message_class(message.type_name), message.topic,
                 offered_qos(channel.metadata.get('offered_qos_profiles', '')))
-            await_subscriber(publisher)
+            await_matched(publisher, 1)
+            await_matched(clock, 0)
         pacer.wait_for(message.log_time_ns)
         if message.log_time_ns != last_clock:
             last_clock = message.log_time_ns
@@ -102,7 +104,8 @@ def replay(path: str, rate: float = 1.0, topics: list[str] | None = None, *,
     """Republish ``path``; returns what was published and how far the file could be read.
 
     ``topics`` limits the replay to those topics (/clock is always published).
-    ``wait_for_subscribers`` holds each topic's first message until something subscribes.
+    ``wait_for_subscribers`` holds each topic's first message until something subscribes
+    (and until /clock reaches every subscriber of /clock known by then).
     Ctrl-C stops the replay and returns what was published so far.
     """
     result = ReplayResult()
