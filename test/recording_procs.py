@@ -38,10 +38,10 @@ class Processes:
         self.logs = logs
         self.started: list[subprocess.Popen] = []
 
-    def start(self, name: str, *args: str) -> subprocess.Popen:
+    def start(self, name: str, *args: str, prefix: tuple = ()) -> subprocess.Popen:
         out = open(self.logs / f'{name}.out', 'w')
         err = open(self.logs / f'{name}.err', 'w')
-        process = subprocess.Popen([PYTHON, *args], env=self.env, cwd=REPO, stdout=out,
+        process = subprocess.Popen([*prefix, PYTHON, *args], env=self.env, cwd=REPO, stdout=out,
                                    stderr=err, stdin=subprocess.DEVNULL, start_new_session=True)
         process.name = name
         self.started.append(process)

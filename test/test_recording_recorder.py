@@ -19,10 +19,11 @@ processes = processes_fixture(domain=151)
 DATA_TOPICS = ['/clock', '/markers', '/sat1/odom', '/sat2/odom', '/tethers']
 
 
-def start_recorder(processes, output, chunk_size):
+def start_recorder(processes, output, chunk_size, prefix=()):
     scenario = {'name': "test's", 'control_interval': 0.1}
     return processes.start('recorder', '-m', 'tether_sim.nodes.recorder',
-                           *recorder_arguments(output, scenario, chunk_size=chunk_size))
+                           *recorder_arguments(output, scenario, chunk_size=chunk_size),
+                           prefix=prefix)
 
 
 @pytest.mark.parametrize('stop_signal', [signal.SIGINT, signal.SIGTERM])
@@ -94,3 +95,16 @@ def test_recorder_killed_hard_leaves_every_completed_chunk_readable(processes, t
     # Nothing is missing within what was recovered: steps 0, 1, 2, ... in order.
     assert [x for _, x in odometry] == [float(i) for i in range(len(odometry))]
     assert len(odometry) > 0
+
+
+def test_recorder_reports_a_full_disk_and_what_it_wrote_stays_readable(processes, tmp_path):
+    # A file size limit makes writes fail as a full disk does (EFBIG instead of ENOSPC).
+    output = tmp_path / 'full.mcap'
+    recorder = start_recorder(processes, output, 4096, prefix=('prlimit', '--fsize=60000'))
+    processes.start('publisher', 'test/recording_publisher.py', '--forever', '--period', '0.002')
+    assert processes.finish(recorder) == 1
+    assert f'writing {output} failed: File too large' in processes.errors(recorder)
+    report = json.loads((tmp_path / 'full.mcap.counts.json').read_text())
+    assert not report['finished'] and 'File too large' in report['error']
+    recording = summarize(output)
+    assert recording.status.cut_short and recording.status.messages > 0
