@@ -73,7 +73,8 @@ def test_replay_of_a_topic_subset_sends_only_those_topics(processes, tmp_path):
     path = tmp_path / 'run.mcap'
     payloads = write_recording(path)
     subscriber = processes.start('subscriber', 'test/recording_subscriber.py',
-                                 f'/tethers=sensor_msgs/msg/JointState={STEPS}')
+                                 f'/tethers=sensor_msgs/msg/JointState={STEPS}',
+                                 f'/clock=rosgraph_msgs/msg/Clock={STEPS}')
     replay = processes.start('replay', '-m', 'tether_sim.replay', str(path), '--rate', '50',
                              '--topics', '/tethers', '--wait-for-subscribers')
     assert processes.finish(replay) == 0, processes.errors(replay)

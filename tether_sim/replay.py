@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import rclpy
 from rclpy.duration import Duration
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 
@@ -38,9 +38,13 @@ class ReplayResult:
 
 
 def offered_qos(offered_qos_profiles: str) -> QoSProfile:
-    """Publisher QoS like the recorded publishers' (rosbag2 keeps their reliability/durability)."""
+    """Publisher QoS like the recorded publishers' (rosbag2 keeps their reliability/durability).
+
+    KEEP_ALL: replay runs ahead of slow subscribers, and a reliable one must not lose what it
+    has not acknowledged yet.
+    """
     offers = qos_yaml.load(offered_qos_profiles) if offered_qos_profiles else []
-    qos = QoSProfile(depth=100)
+    qos = QoSProfile(history=HistoryPolicy.KEEP_ALL)
     if offers:
         qos.reliability = ReliabilityPolicy.get_from_short_key(offers[0]['reliability'])
         qos.durability = DurabilityPolicy.get_from_short_key(offers[0]['durability'])
@@ -65,13 +69,12 @@ class _Pacer:
 
 def _replay_into(node: Node, reader: RecordingReader, rate: float, topics,
                  wait_for_subscribers: bool, result: ReplayResult) -> None:
-    def await_matched(publisher, at_least: int) -> None:
-        # Matched with every subscription the graph knows of (and with ``at_least`` of them).
-        while wait_for_subscribers and publisher.get_subscription_count() < max(
-                at_least, node.count_subscribers(publisher.topic_name)):
+    def await_subscriber(publisher) -> None:
+        while wait_for_subscribers and publisher.get_subscription_count() == 0:
             time.sleep(0.05)
 
-    clock = node.create_publisher(Clock, CLOCK_TOPIC, 10)
+    clock = node.create_publisher(Clock, CLOCK_TOPIC, offered_qos(''))
+    await_subscriber(clock)
     publishers = {}
     pacer = _Pacer(rate)
     last_clock = None
@@ -84,8 +87,7 @@ def _replay_into(node: Node, reader: RecordingReader, rate: float, topics,
             publisher = publishers[message.topic] = node.create_publisher(
                 msg_definitions.message_class(message.type_name), message.topic,
                 offered_qos(channel.metadata.get('offered_qos_profiles', '')))
-            await_matched(publisher, 1)
-            await_matched(clock, 0)
+            await_subscriber(publisher)
         pacer.wait_for(message.log_time_ns)
         if message.log_time_ns != last_clock:
             last_clock = message.log_time_ns
@@ -104,8 +106,8 @@ def replay(path: str, rate: float = 1.0, topics: list[str] | None = None, *,
     """Republish ``path``; returns what was published and how far the file could be read.
 
     ``topics`` limits the replay to those topics (/clock is always published).
-    ``wait_for_subscribers`` holds each topic's first message until something subscribes
-    (and until /clock reaches every subscriber of /clock known by then).
+    ``wait_for_subscribers`` holds the start until /clock has a subscriber, and each topic's
+    first message until that topic has one.
     Ctrl-C stops the replay and returns what was published so far.
     """
     result = ReplayResult()
