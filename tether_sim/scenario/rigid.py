@@ -3,7 +3,7 @@ import math
 
 from .controllers import check_controllers
 from .fields import Field, ScenarioError, validate_section
-from .schema import CONTROL, OUTPUT, RECORDING
+from .schema import CONTROL, OUTPUT, RECORDING, altitude_hint, du_hint, rad_s_hint
 
 ADAPTIVE = ('DOP853', 'RK45', 'RK23', 'Radau', 'BDF', 'LSODA')
 
@@ -19,7 +19,7 @@ RIGID_BODY = {
     'spin_ratio': Field('number', None, "SR = psi_dot / nu_dot with precession at orbit rate "
                         "(eqs 4.38-4.39); 'likins_pringle' for eq 4.41", also=('likins_pringle',)),
     'euler_rates_rad_s': Field('list', None, '(phi_dot, theta_dot, psi_dot) instead of spin_ratio',
-                               'rad/s', item=Field('number')),
+                               'rad/s', item=Field('number', hint=rad_s_hint)),
     'rotors': {
         'D': Field('number', 1.0, 'rotor damper constant (eqs 4.57-4.59)', minimum=0.0),
         'J': Field('number', 1.0e-4, 'rotor inertia', 'kg m^2', minimum=0.0, exclusive_minimum=True),
@@ -42,9 +42,10 @@ RIGID_SCENARIO = {
                          exclusive_minimum=True),
     'orbit': {
         'radius_du': Field('number', None, 'circular orbit radius (1 DU = 6378.145 km, Table 4.1)', 'DU',
-                           minimum=1.0, exclusive_minimum=True),
+                           minimum=1.0, exclusive_minimum=True, hint=du_hint),
         'radius_m': Field('number', None, 'circular orbit radius', 'm', minimum=6378145.0, exclusive_minimum=True),
-        'altitude_m': Field('number', None, 'altitude above 6378.145 km', 'm', minimum=0.0, exclusive_minimum=True),
+        'altitude_m': Field('number', None, 'altitude above 6378.145 km', 'm', minimum=0.0, exclusive_minimum=True,
+                            hint=altitude_hint),
         'nu0_deg': Field('number', 0.0, 'orbit angle at t = 0', 'deg'),
         'mu_m3_s2': Field('number', 3.986004418e14, 'gravitational parameter (listing F.1)', 'm^3/s^2',
                           minimum=0.0, exclusive_minimum=True),

@@ -16,6 +16,21 @@ def _km_hint(value):
             if value < 50.0 else None)
 
 
+def du_hint(value):
+    return ('radius_du is in Earth radii (1.1 DU is 7,016 km); this looks like metres or km'
+            if value > 100.0 else None)
+
+
+def altitude_hint(value):
+    return ('that is under 100 km, inside the atmosphere; altitudes are in metres (3,000 km is 3.0e6)'
+            if value < 1.0e5 else None)
+
+
+def rad_s_hint(value):
+    return ('that is over 1 rad/s (57 deg/s); rates here are in rad/s, did you give deg/s?'
+            if abs(value) > 1.0 else None)
+
+
 FORMATION = {
     'topology': Field('str', 'ring', 'how the bodies are tied (eqs 5.1, 5.32-5.34, 5.6, 5.8, 5.88)',
                       choices=TOPOLOGIES),
@@ -57,11 +72,12 @@ TETHER = {
 
 ORBIT = {
     'radius_du': Field('number', None, 'reference orbit radius in Earth radii (DU); one of '
-                       'radius_du, radius_m, altitude_m', 'DU', minimum=1.0, exclusive_minimum=True),
+                       'radius_du, radius_m, altitude_m', 'DU', minimum=1.0, exclusive_minimum=True,
+                       hint=du_hint),
     'radius_m': Field('number', None, 'reference orbit radius', 'm', minimum=6378136.55,
                       exclusive_minimum=True),
     'altitude_m': Field('number', None, 'reference orbit altitude above R_E = 6378.13655 km', 'm',
-                        minimum=0.0, exclusive_minimum=True),
+                        minimum=0.0, exclusive_minimum=True, hint=altitude_hint),
 }
 
 INITIAL_CONDITIONS = {
