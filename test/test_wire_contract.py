@@ -1,0 +1,144 @@
+"""The wire contract without a ROS graph: exact round trips, stamps, names, manifests."""
+import numpy as np
+import pytest
+from sensor_msgs.msg import JointState
+
+from tether_sim.core.snapshot import Command
+from tether_msgs_py import conversions as cv, topics
+from tether_msgs_py.description import Description
+from tether_msgs_py.lockstep import FAILED, Manifest, status_message, status_of
+from tether_msgs_py.markers import SLACK, TAUT, formation_markers
+from tether_msgs_py.metrics import metric_messages, metrics_from_message, metrics_message
+from tether_msgs_py.stamps import (seconds_to_ns, stamp_ns, stamp_seconds, step_of, step_time,
+                                   to_stamp)
+from wire_fixtures import CONTROL_DT, formation_snapshot, rigid_snapshot
+
+
+def assert_same_snapshot(a, b):
+    for name in a.__dataclass_fields__:
+        x, y = getattr(a, name), getattr(b, name)
+        if isinstance(x, np.ndarray):
+            assert x.shape == y.shape and x.dtype.kind == y.dtype.kind, name
+            assert np.array_equal(x, y), name
+        else:
+            assert x == y, name
+
+
+def through_wire(msgs):
+    """Serialize and deserialize as DDS would, so the test sees what a subscriber gets."""
+    from rclpy.serialization import deserialize_message, serialize_message
+    return {t: deserialize_message(serialize_message(m), type(m)) for t, m in msgs.items()}
+
+
+def test_formation_snapshot_round_trips_exactly():
+    snap = formation_snapshot()
+    desc = Description.of_formation(snap, CONTROL_DT, controllers=('c1',))
+    msgs = through_wire(cv.formation_messages(snap))
+    assert set(msgs) == set(cv.state_topics(desc))
+    assert_same_snapshot(cv.snapshot_from_messages(desc, msgs), snap)
+    assert cv.snapshot_from_messages(desc, msgs).tether_slack.tolist() == [True, False, False]
+
+
+def test_one_step_shares_one_stamp_and_frames_are_named():
+    snap = formation_snapshot(step=12)
+    msgs = cv.formation_messages(snap)
+    assert {stamp_ns(m.header.stamp) for m in msgs.values()} == {seconds_to_ns(snap.t)}
+    odom = msgs[topics.odom('sat2')]
+    assert (odom.header.frame_id, odom.child_frame_id) == ('eci', 'sat2')
+    assert odom.pose.pose.position.y == snap.position[1, 1]
+    assert odom.twist.twist.linear.z == snap.velocity[1, 2]
+
+
+def test_refilled_messages_equal_fresh_ones():
+    a, b = formation_snapshot(1, seed=1), formation_snapshot(2, seed=2)
+    reused = cv.formation_messages(b, out=cv.formation_messages(a))
+    fresh = cv.formation_messages(b)
+    assert all(reused[t] == fresh[t] for t in fresh)
+
+
+def test_joint_state_in_another_order_is_reordered():
+    snap = formation_snapshot()
+    desc = Description.of_formation(snap, CONTROL_DT)
+    msgs = cv.formation_messages(snap)
+    tethers = msgs[topics.TETHERS]
+    perm = [2, 0, 1]
+    msgs[topics.TETHERS] = JointState(header=tethers.header, name=[tethers.name[i] for i in perm],
+                                      position=[tethers.position[i] for i in perm],
+                                      velocity=[tethers.velocity[i] for i in perm],
+                                      effort=[tethers.effort[i] for i in perm])
+    assert_same_snapshot(cv.formation_snapshot(desc, msgs), snap)
+
+
+@pytest.mark.parametrize('rotors', [0, 3])
+def test_rigid_body_snapshot_round_trips_exactly(rotors):
+    snap = rigid_snapshot(rotors=rotors)
+    desc = Description.of_rigid_body(snap, CONTROL_DT)
+    msgs = through_wire(cv.state_messages(snap))
+    assert set(msgs) == set(cv.state_topics(desc))
+    assert_same_snapshot(cv.snapshot_from_messages(desc, msgs), snap)
+
+
+def test_description_round_trips():
+    snap = formation_snapshot()
+    desc = Description.of_formation(snap, CONTROL_DT, ('a', 'b'), scenario={'x': [0.1, 1e-300]})
+    assert Description.from_msg(through_wire({'d': desc.to_msg()})['d']) == desc
+
+
+def test_step_times_survive_stamps_exactly():
+    for k in [0, 1, 3, 7, 10**5, 123_456_789]:
+        t = step_time(k, CONTROL_DT)
+        assert stamp_seconds(to_stamp(t)) == t
+        assert step_of(stamp_ns(to_stamp(t)), CONTROL_DT) == k
+
+
+@pytest.mark.parametrize('outputs', [('thrust',), ('reels',), ('torque',), ('thrust', 'reels')])
+def test_commands_round_trip_exactly(outputs):
+    snap = formation_snapshot()
+    desc = Description.of_formation(snap, CONTROL_DT)
+    rng = np.random.default_rng(3)
+    cmd = Command(thrust=rng.standard_normal((3, 3)) if 'thrust' in outputs else None,
+                  unstretched_length=rng.random(3) * 1e4 if 'reels' in outputs else None,
+                  torque=rng.standard_normal(3) if 'torque' in outputs else None)
+    msgs = through_wire(cv.command_messages(cmd, snap.t, desc, outputs))
+    assert tuple(msgs) == cv.command_topics(desc, outputs)
+    assert {stamp_ns(m.header.stamp) for m in msgs.values()} == {seconds_to_ns(snap.t)}
+    back = cv.command_from_messages(desc, msgs)
+    for field in ('thrust', 'unstretched_length', 'torque'):
+        x, y = getattr(cmd, field), getattr(back, field)
+        assert (x is None and y is None) or np.array_equal(x, y), field
+
+
+def test_absent_command_parts_still_send_a_neutral_message():
+    desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
+    msgs = cv.command_messages(Command(), 0.0, desc, ('thrust', 'reels'))
+    assert len(msgs) == 4
+    back = cv.command_from_messages(desc, msgs)
+    assert np.array_equal(back.thrust, np.zeros((3, 3))) and back.unstretched_length is None
+
+
+def test_reel_command_for_unknown_tether_is_rejected():
+    desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
+    bad = JointState(name=['tether12', 'tether99'], position=[1.0, 2.0])
+    with pytest.raises(ValueError, match='tether99'):
+        cv.command_from_messages(desc, {topics.REELS_COMMAND: bad})
+
+
+def test_markers_tell_taut_from_slack():
+    snap = formation_snapshot()
+    lines = formation_markers(snap).markers[1]
+    assert len(lines.points) == 2 * len(snap.tether_names)
+    assert lines.colors[0::2] == [SLACK if s else TAUT for s in snap.tether_slack]
+    assert SLACK != TAUT
+
+
+def test_metrics_round_trip_and_have_plot_topics():
+    values = {'spin_axis_drift_max_deg': 1.2345678901234567, 'delta_v_total': 390.0}
+    assert metrics_from_message(metrics_message(1.5, values)) == values
+    assert metric_messages(values)['/monitor/metric/delta_v_total'].data == 390.0
+
+
+def test_manifest_and_status_round_trip():
+    m = Manifest('half_spring', ('/formation/sat1/thrust_command', '/formation/reels/command'))
+    assert Manifest.from_msg(m.to_msg()) == [m]
+    status = status_of(status_message(FAILED, 0.3, 3, 'boom', missing='x'))
+    assert status == {'message': 'boom', 'state': FAILED, 'step': '3', 't': '0.3', 'missing': 'x'}

@@ -1,0 +1,33 @@
+"""Snapshots with awkward float64 values, shared by the pure wire-contract tests."""
+import numpy as np
+
+from tether_sim.core.snapshot import FormationSnapshot, RigidBodySnapshot
+from tether_msgs_py.stamps import step_time
+
+BODIES = ('sat1', 'sat2', 'sat3')
+TETHERS = ('tether12', 'tether23', 'tether31')
+CONTROL_DT = 0.1
+
+
+def formation_snapshot(step=7, seed=0) -> FormationSnapshot:
+    rng = np.random.default_rng(seed)
+    length = 1e4 + rng.normal(0.0, 1.0, 3) * np.pi
+    unstretched = length + np.array([1e-9, -0.5, 0.0])   # slack, taut, exactly unstretched
+    return FormationSnapshot(
+        step=step, t=step_time(step, CONTROL_DT), body_names=BODIES, tether_names=TETHERS,
+        tether_pairs=np.array([[0, 1], [1, 2], [2, 0]]), masses=np.array([1000.0, 1e3 / 3, 7.0]),
+        position=6.778137e6 * rng.random((3, 3)) + np.nextafter(1.0, 2.0),
+        velocity=7.66e3 * rng.standard_normal((3, 3)),
+        tether_length=length, tether_rate=rng.standard_normal(3) * 1e-17,
+        tether_tension=np.array([0.0, 123.456789012345678, 5e-324]),
+        tether_slack=length < unstretched, unstretched_length=unstretched)
+
+
+def rigid_snapshot(step=3, rotors=3) -> RigidBodySnapshot:
+    rng = np.random.default_rng(1)
+    q = rng.standard_normal(4)
+    return RigidBodySnapshot(
+        step=step, t=step_time(step, CONTROL_DT), position=rng.standard_normal(3) * 7e6,
+        velocity=rng.standard_normal(3) * 7e3, euler_313=rng.random(3) * np.pi,
+        omega_body=rng.standard_normal(3) * 1e-3, quaternion_ib=q / np.linalg.norm(q),
+        angular_momentum=rng.standard_normal(3) * 1e10, rotor_rates=rng.standard_normal(rotors))

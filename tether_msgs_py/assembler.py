@@ -1,0 +1,43 @@
+"""Receiving side of a step: collect one stamp's messages, yield the snapshot once complete.
+
+DDS orders messages per topic, not across topics, so one step's N Odometry and JointState
+arrive interleaved with neighbouring steps'. Parts are grouped by stamp; a stamp is complete
+when every ``state_topics`` entry has arrived for it. Completing stamp t drops the incomplete
+stamps before it (they can no longer complete in order) and counts them, so a receiver that
+falls behind loses old steps visibly instead of growing without bound.
+"""
+from __future__ import annotations
+
+from tether_msgs_py.conversions import snapshot_from_messages, state_topics
+from tether_msgs_py.description import Description
+from tether_msgs_py.stamps import stamp_ns
+
+
+class SnapshotAssembler:
+    def __init__(self, description: Description):
+        self.description = description
+        self.parts = frozenset(state_topics(description))
+        self._pending: dict[int, dict] = {}   # stamp ns -> {topic: msg}
+        self.dropped = 0                       # incomplete stamps given up
+        self.ignored = 0                       # messages on topics that are no part of a step
+
+    def add(self, topic: str, msg):
+        """Feed one received message; returns the snapshot its arrival completed, else None."""
+        if topic not in self.parts:
+            self.ignored += 1
+            return None
+        ns = stamp_ns(msg.header.stamp)
+        parts = self._pending.setdefault(ns, {})
+        parts[topic] = msg
+        if len(parts) < len(self.parts):
+            return None
+        del self._pending[ns]
+        stale = [k for k in self._pending if k < ns]
+        for k in stale:
+            del self._pending[k]
+        self.dropped += len(stale)
+        return snapshot_from_messages(self.description, parts)
+
+    def reset(self) -> None:
+        """Forget partial steps (the simulator was reset: stamps restart)."""
+        self._pending.clear()

@@ -1,0 +1,33 @@
+"""3-D view of a formation: bodies as spheres, tethers as lines coloured taut or slack."""
+from __future__ import annotations
+
+import numpy as np
+from geometry_msgs.msg import Point
+from std_msgs.msg import ColorRGBA
+from visualization_msgs.msg import Marker, MarkerArray
+
+from tether_msgs_py.stamps import stamp_headers
+from tether_msgs_py.topics import FRAME_ECI
+
+TAUT = ColorRGBA(r=0.1, g=0.8, b=0.2, a=1.0)    # green
+SLACK = ColorRGBA(r=1.0, g=0.55, b=0.0, a=1.0)  # orange
+BODY = ColorRGBA(r=0.3, g=0.6, b=1.0, a=1.0)
+
+
+def formation_markers(snap) -> MarkerArray:
+    """Markers in eci, m. Sizes scale with the formation so a 10 km ring and a 100 m pair both
+    show; colours are per line vertex so one LINE_LIST carries every tether."""
+    points = [Point(x=float(x), y=float(y), z=float(z)) for x, y, z in snap.position]
+    span = float(np.max(snap.tether_length)) if len(snap.tether_length) else 1.0
+    bodies = Marker(ns='bodies', id=0, type=Marker.SPHERE_LIST, action=Marker.ADD,
+                    points=points, color=BODY)
+    bodies.scale.x = bodies.scale.y = bodies.scale.z = 0.03 * span
+    tethers = Marker(ns='tethers', id=1, type=Marker.LINE_LIST, action=Marker.ADD)
+    tethers.scale.x = 0.005 * span
+    for (i, j), slack in zip(np.asarray(snap.tether_pairs), snap.tether_slack):
+        tethers.points += [points[i], points[j]]
+        tethers.colors += [SLACK if slack else TAUT] * 2
+    for m in (bodies, tethers):
+        m.pose.orientation.w = 1.0
+    stamp_headers((bodies, tethers), snap.t, FRAME_ECI)
+    return MarkerArray(markers=[bodies, tethers])

@@ -1,0 +1,28 @@
+"""Metrics on the wire: the whole vocabulary in one DiagnosticArray, and one Float64 each."""
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from std_msgs.msg import Float64, Header
+
+from tether_msgs_py import topics
+from tether_msgs_py.stamps import to_stamp
+
+SOURCE = 'tether_monitor'
+
+
+def metrics_message(t: float, metrics: Mapping[str, float], message: str = '') -> DiagnosticArray:
+    """Values as repr() text, which float() reads back exactly."""
+    values = [KeyValue(key=k, value=repr(float(v))) for k, v in metrics.items()]
+    return DiagnosticArray(header=Header(stamp=to_stamp(t)), status=[
+        DiagnosticStatus(level=DiagnosticStatus.OK, name=SOURCE, message=message, values=values)])
+
+
+def metrics_from_message(msg: DiagnosticArray) -> dict[str, float]:
+    return {kv.key: float(kv.value) for s in msg.status if s.name == SOURCE for kv in s.values}
+
+
+def metric_messages(metrics: Mapping[str, float]) -> dict[str, Float64]:
+    """{topic: Float64} per metric (no header: plotted against receipt or recorded sim time)."""
+    return {topics.metric(k): Float64(data=float(v)) for k, v in metrics.items()}

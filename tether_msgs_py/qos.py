@@ -1,0 +1,42 @@
+"""QoS profiles of the contract.
+
+STREAM (per-step state and commands): reliable, so lockstep never loses a step; keep-last with
+a deep history so a slow monitor or recorder can fall up to STREAM_DEPTH steps behind without
+loss; transient-local, so a participant whose subscription matches a moment after the
+simulator (or a controller) published still receives step 0 (the lockstep handshake has no
+race). Volatile subscribers (``ros2 topic echo``) stay compatible.
+
+LATCHED (description, status, manifests): one sample per writer, kept for late joiners.
+
+CLOCK: reliable and deep like the streams so a recorder gets every tick, while staying
+compatible with the best-effort depth-1 subscription rclpy's TimeSource makes for use_sim_time.
+"""
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+STREAM_DEPTH = 1000
+
+STREAM = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=STREAM_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+LATCHED = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=1,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+# A reader of a latched topic hears every writer's sample (one per controller manifest).
+LATCHED_READER = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=64,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+CLOCK = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=STREAM_DEPTH,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+# Derived outputs: reliable for plots and the recorder, no replay for late joiners.
+METRICS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=100,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+
+MARKERS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST, depth=10,
+    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)

@@ -1,0 +1,52 @@
+"""Sim time on the wire: integer nanoseconds in ``header.stamp``.
+
+A stamp is the identity of a simulation step: every message of step k carries the same stamp,
+t_k in ns. Core times are floats; they cross the wire exactly when they are ns-quantized, i.e.
+``t == ns / 1e9`` for an integer ns, which ``step_time`` guarantees.
+"""
+from __future__ import annotations
+
+from builtin_interfaces.msg import Time
+
+NS_PER_S = 1_000_000_000
+
+
+def seconds_to_ns(t: float) -> int:
+    """Nearest integer nanosecond (exact inverse of ``ns_to_seconds`` for |ns| < 2**53)."""
+    return round(t * NS_PER_S)
+
+
+def ns_to_seconds(ns: int) -> float:
+    return ns / NS_PER_S  # int / int is correctly rounded in Python
+
+
+def step_time(step: int, control_dt: float) -> float:
+    """t_k for a fixed control interval, ns-quantized so that it survives the wire unchanged."""
+    return ns_to_seconds(step * seconds_to_ns(control_dt))
+
+
+def step_of(ns: int, control_dt: float) -> int:
+    """Step index of a stamp (inverse of ``step_time``)."""
+    return round(ns / seconds_to_ns(control_dt))
+
+
+def to_stamp(t: float) -> Time:
+    sec, nanosec = divmod(seconds_to_ns(t), NS_PER_S)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def stamp_ns(stamp: Time) -> int:
+    return stamp.sec * NS_PER_S + stamp.nanosec
+
+
+def stamp_seconds(stamp: Time) -> float:
+    return ns_to_seconds(stamp_ns(stamp))
+
+
+def stamp_headers(msgs, t: float, frame_id: str | None = None) -> None:
+    """Give every message the same stamp t (one step = one stamp), and a frame if named."""
+    stamp = to_stamp(t)
+    for msg in msgs:
+        msg.header.stamp = stamp
+        if frame_id is not None:
+            msg.header.frame_id = frame_id

@@ -1,0 +1,61 @@
+"""Topic and service names, one place for every node (absolute names, so remapping stays explicit).
+
+Per-step state and command streams live under ``/formation`` (N point masses joined by
+tethers) or ``/rigid_body`` (chapter IV model); ``/monitor`` holds derived metrics;
+``/simulator`` and ``/lockstep`` hold the run's control plane.
+"""
+FRAME_ECI = 'eci'              # Earth-centred inertial frame, m
+FRAME_RIGID_BODY = 'rigid_body'  # body axes of the rigid-body model
+
+CLOCK = '/clock'
+
+# One-off, latched (transient-local) topics.
+DESCRIPTION = '/simulator/description'   # std_msgs/String, JSON FormationDescription
+STATUS = '/simulator/status'             # diagnostic_msgs/DiagnosticArray, run state changes
+LOCKSTEP_READY = '/lockstep/ready'       # diagnostic_msgs/DiagnosticArray, controller manifests
+
+# Formation state, published by the simulator every control step.
+TETHERS = '/formation/tethers'           # sensor_msgs/JointState
+REELS_STATE = '/formation/reels/state'   # sensor_msgs/JointState
+MARKERS = '/formation/markers'           # visualization_msgs/MarkerArray (decimated)
+
+# Formation commands (controllers) and what the simulator applied.
+REELS_COMMAND = '/formation/reels/command'  # sensor_msgs/JointState
+
+
+def odom(body: str) -> str:
+    """nav_msgs/Odometry of one satellite."""
+    return f'/formation/{body}/odom'
+
+
+def thrust_command(body: str) -> str:
+    """geometry_msgs/WrenchStamped commanded by a controller."""
+    return f'/formation/{body}/thrust_command'
+
+
+def thrust_applied(body: str) -> str:
+    """geometry_msgs/WrenchStamped the simulator held over the step (after limits)."""
+    return f'/formation/{body}/thrust_applied'
+
+
+# Rigid-body model state and command.
+RIGID_ODOM = '/rigid_body/odom'                          # nav_msgs/Odometry
+RIGID_EULER_313 = '/rigid_body/euler_313'                # geometry_msgs/Vector3Stamped, rad
+RIGID_ANGULAR_MOMENTUM = '/rigid_body/angular_momentum'  # geometry_msgs/Vector3Stamped
+RIGID_ROTORS = '/rigid_body/rotors'                      # sensor_msgs/JointState
+RIGID_TORQUE_COMMAND = '/rigid_body/torque_command'      # geometry_msgs/WrenchStamped
+
+# Monitor output.
+METRICS = '/monitor/metrics'  # diagnostic_msgs/DiagnosticArray, the whole vocabulary
+
+
+def metric(name: str) -> str:
+    """std_msgs/Float64 of one metric, for plotting tools."""
+    return f'/monitor/metric/{name}'
+
+
+# Simulator services (std_srvs/Trigger each).
+SRV_RESET = '/simulator/reset'
+SRV_PAUSE = '/simulator/pause'
+SRV_RESUME = '/simulator/resume'
+SRV_STEP = '/simulator/step'
