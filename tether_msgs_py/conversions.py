@@ -69,11 +69,6 @@ def _vector3(msg, values) -> None:
 
 # ---- formation state -------------------------------------------------------------------------
 
-def formation_topics(description: Description) -> tuple[str, ...]:
-    """Every topic of one formation step, i.e. the parts a receiver must collect."""
-    return (*(topics.odom(b) for b in description.body_names), topics.TETHERS, topics.REELS_STATE)
-
-
 def formation_messages(snap: FormationSnapshot, out: dict | None = None) -> dict:
     """One step as ``{topic: msg}``: Odometry per body (eci; the body frame is aligned with eci,
     so twist.linear is V in eci), JointState of tethers and of reels."""
@@ -118,10 +113,6 @@ def formation_snapshot(description: Description, msgs: Mapping) -> FormationSnap
 
 # ---- rigid-body state ------------------------------------------------------------------------
 
-RIGID_BODY_TOPICS = (topics.RIGID_ODOM, topics.RIGID_EULER_313,
-                     topics.RIGID_ANGULAR_MOMENTUM, topics.RIGID_ROTORS)
-
-
 def rotor_names(n: int) -> list[str]:
     return [f'rotor{i + 1}' for i in range(n)]
 
@@ -157,8 +148,17 @@ def rigid_body_snapshot(description: Description, msgs: Mapping) -> RigidBodySna
                                      'velocity')))
 
 
+def state_types(description: Description) -> dict:
+    """{topic: message type} of one step's state messages (the parts a receiver collects)."""
+    if description.kind == FORMATION:
+        return {**{topics.odom(b): Odometry for b in description.body_names},
+                topics.TETHERS: JointState, topics.REELS_STATE: JointState}
+    return {topics.RIGID_ODOM: Odometry, topics.RIGID_EULER_313: Vector3Stamped,
+            topics.RIGID_ANGULAR_MOMENTUM: Vector3Stamped, topics.RIGID_ROTORS: JointState}
+
+
 def state_topics(description: Description) -> tuple[str, ...]:
-    return formation_topics(description) if description.kind == FORMATION else RIGID_BODY_TOPICS
+    return tuple(state_types(description))
 
 
 def state_messages(snap, out: dict | None = None) -> dict:
@@ -175,19 +175,28 @@ def snapshot_from_messages(description: Description, msgs: Mapping):
 
 # ---- commands --------------------------------------------------------------------------------
 
-def command_topics(description: Description, outputs) -> tuple[str, ...]:
-    """Topics a controller with these output kinds publishes, one message each per step."""
+def command_kinds(description: Description) -> tuple[str, ...]:
+    """Command kinds the simulated model accepts."""
+    return (THRUST, REELS) if description.kind == FORMATION else (TORQUE,)
+
+
+def command_types(description: Description, outputs) -> dict:
+    """{topic: message type} a controller with these output kinds publishes, one each per step."""
     unknown = set(outputs) - {THRUST, REELS, TORQUE}
     if unknown:
         raise ValueError(f'unknown command kinds {sorted(unknown)}')
-    result = []
+    result = {}
     if THRUST in outputs:
-        result += [topics.thrust_command(b) for b in description.body_names]
+        result.update({topics.thrust_command(b): WrenchStamped for b in description.body_names})
     if REELS in outputs:
-        result.append(topics.REELS_COMMAND)
+        result[topics.REELS_COMMAND] = JointState
     if TORQUE in outputs:
-        result.append(topics.RIGID_TORQUE_COMMAND)
-    return tuple(result)
+        result[topics.RIGID_TORQUE_COMMAND] = WrenchStamped
+    return result
+
+
+def command_topics(description: Description, outputs) -> tuple[str, ...]:
+    return tuple(command_types(description, outputs))
 
 
 def wrench_messages(force: np.ndarray | None, t: float, description: Description,

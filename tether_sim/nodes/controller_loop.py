@@ -1,0 +1,41 @@
+"""Controller side of the run: reply to each step's snapshot with the law's command.
+
+``law`` is any object with ``command(snapshot) -> Command`` (tether_control.laws); ``outputs``
+names the command kinds it produces (``conversions.THRUST``/``REELS``/``TORQUE``). Once the
+simulator's description is known, the loop creates its command publishers and latches its
+manifest; each complete snapshot is answered with one message per command topic stamped with
+the snapshot's stamp (never the node clock, so a reply only ever counts for the step it was
+computed from).
+"""
+from __future__ import annotations
+
+from diagnostic_msgs.msg import DiagnosticArray
+
+from tether_msgs_py import conversions as cv, qos, topics
+from tether_msgs_py.description import Description
+from tether_msgs_py.lockstep import Manifest
+from tether_sim.nodes.listener import SnapshotListener
+
+
+class ControllerLoop:
+    def __init__(self, node, law, outputs):
+        self.node, self.law, self.outputs = node, law, tuple(outputs)
+        self.listener = SnapshotListener(node, self._reply, self._announce)
+        self.replies = 0
+        self._pubs, self._out, self._ready = {}, None, None
+
+    def run(self) -> int:
+        return self.listener.run()
+
+    def _announce(self, desc: Description) -> None:
+        self._pubs = {t: self.node.create_publisher(m, t, qos.STREAM)
+                      for t, m in cv.command_types(desc, self.outputs).items()}
+        self._ready = self.node.create_publisher(DiagnosticArray, topics.LOCKSTEP_READY, qos.LATCHED)
+        self._ready.publish(Manifest(self.node.get_name(), tuple(self._pubs)).to_msg())
+
+    def _reply(self, snap) -> None:
+        command = self.law.command(snap)
+        self._out = cv.command_messages(command, snap.t, self.listener.description, self.outputs, self._out)
+        for topic, msg in self._out.items():
+            self._pubs[topic].publish(msg)
+        self.replies += 1

@@ -1,0 +1,56 @@
+"""Following a run from the outside: description, one snapshot per step, end of run.
+
+Shared by controllers, the monitor and anything else that consumes state: waits for the
+simulator's latched description, subscribes to that run's state topics, assembles each step
+(``SnapshotAssembler``) and calls ``on_snapshot(snapshot)``; ``run()`` returns once the
+simulator reports the run finished or failed.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from diagnostic_msgs.msg import DiagnosticArray
+from std_msgs.msg import String
+
+from tether_msgs_py import conversions as cv, qos, topics
+from tether_msgs_py.assembler import SnapshotAssembler
+from tether_msgs_py.description import Description
+from tether_msgs_py.lockstep import FAILED, FINISHED, status_of
+from tether_sim.nodes.runtime import EXIT_OK, Waiter
+
+
+class SnapshotListener:
+    def __init__(self, node, on_snapshot: Callable, on_description: Callable | None = None):
+        self.node, self.on_snapshot, self.on_description = node, on_snapshot, on_description
+        self.waiter = Waiter(node)
+        self.description: Description | None = None
+        self.assembler: SnapshotAssembler | None = None
+        self.final_status: dict | None = None   # the simulator's last word, once the run ended
+        node.create_subscription(String, topics.DESCRIPTION, self._on_description, qos.LATCHED_READER)
+        node.create_subscription(DiagnosticArray, topics.STATUS, self._on_status, qos.LATCHED_READER)
+
+    def run(self) -> int:
+        while self.final_status is None:
+            self.waiter.spin_once(0.5)
+        return EXIT_OK
+
+    def _on_description(self, msg) -> None:
+        if self.description is not None:
+            return   # one run per process; a second simulator on the domain is not ours
+        self.description = Description.from_msg(msg)
+        self.assembler = SnapshotAssembler(self.description)
+        if self.on_description is not None:
+            self.on_description(self.description)
+        for topic, msg_type in cv.state_types(self.description).items():
+            self.node.create_subscription(msg_type, topic, lambda m, topic=topic: self._on_state(topic, m),
+                                          qos.STREAM)
+
+    def _on_state(self, topic, msg) -> None:
+        snap = self.assembler.add(topic, msg)
+        if snap is not None:
+            self.on_snapshot(snap)
+
+    def _on_status(self, msg) -> None:
+        status = status_of(msg)
+        if status['state'] in (FINISHED, FAILED):
+            self.final_status = status

@@ -1,0 +1,114 @@
+"""Runtime plumbing every node uses: node creation, a fast spin, and the process main.
+
+``Waiter.spin_once`` replaces the executor's: it keeps one rcl wait set over the node's
+subscriptions, services and timers, takes ready messages itself and calls the subscription's
+callback, and hands only services and timers to the executor. The executor rebuilds its wait
+set and task machinery on every call; skipping that is what makes >= 1,000 lockstep steps/s
+possible (measured here: 1,640 vs 690 steps/s for the same 5-in/3-out exchange).
+"""
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable
+
+import rclpy
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.signals import SignalHandlerGuardCondition
+from rclpy.subscription import Subscription
+
+from tether_msgs_py.lockstep import LockstepError
+
+EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
+
+
+def make_node(name: str, *, use_sim_time: bool) -> Node:
+    """A node with use_sim_time fixed by its role: the simulator owns /clock (False), every
+    other node follows it (True), so stamps and node clocks agree in lockstep and replay."""
+    return rclpy.create_node(name, parameter_overrides=[Parameter('use_sim_time', value=use_sim_time)])
+
+
+class Waiter:
+    def __init__(self, node: Node):
+        self.node = node
+        self.executor = SingleThreadedExecutor(context=node.context)
+        self.executor.add_node(node)
+        self._sigint = SignalHandlerGuardCondition(context=node.context)
+        self._shape = None
+        self._wait_set = None
+
+    def spin_once(self, timeout_s: float) -> None:
+        """Wait up to timeout_s for anything, dispatch what is ready. Raises
+        ExternalShutdownException once the context is shut down (SIGINT/SIGTERM)."""
+        context = self.node.context
+        if not context.ok():
+            raise ExternalShutdownException()
+        subs, services, timers = list(self.node.subscriptions), list(self.node.services), list(self.node.timers)
+        shape = (len(subs), len(services), len(timers))
+        if shape != self._shape:   # entities were added: resize once, reuse afterwards
+            self._wait_set = _rclpy.WaitSet(shape[0], 1, shape[2], 0, shape[1], 0, context.handle)
+            self._shape = shape
+        ws = self._wait_set
+        ws.clear_entities()
+        for s in subs:
+            ws.add_subscription(s.handle)
+        for s in services:
+            ws.add_service(s.handle)
+        for t in timers:
+            ws.add_timer(t.handle)
+        ws.add_guard_condition(self._sigint.handle)
+        ws.wait(int(timeout_s * 1e9))
+        if not context.ok():
+            raise ExternalShutdownException()
+        ready = ws.get_ready_entities('subscription')
+        for s in subs:
+            if s.handle.pointer in ready:
+                _drain(s)
+        if ws.get_ready_entities('service') or ws.get_ready_entities('timer'):
+            self.executor.spin_once(timeout_sec=0.0)
+
+    def spin_until(self, predicate: Callable[[], bool], timeout_s: float, poll_s: float = 0.05) -> bool:
+        """Spin until predicate() is true; False if timeout_s passed first (wall clock)."""
+        deadline = time.monotonic() + timeout_s
+        while not predicate():
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return False
+            self.spin_once(min(poll_s, left))
+        return True
+
+    def destroy(self) -> None:
+        self.executor.shutdown(timeout_sec=0.0)
+        self._sigint.destroy()
+
+
+def _drain(sub: Subscription) -> None:
+    """Take every queued message (fewer waits than one per message) and run the callback."""
+    with_info = sub._callback_type is Subscription.CallbackType.WithMessageInfo
+    while (taken := sub.handle.take_message(sub.msg_type, sub.raw)) is not None:
+        if with_info:
+            sub.callback(*taken)
+        else:
+            sub.callback(taken[0])
+
+
+def node_main(build: Callable[[], object], args: list[str] | None = None) -> int:
+    """Process entry point: ``build()`` (called after rclpy.init) returns an object with
+    ``.node`` and ``.run() -> int``. Ctrl-C and SIGTERM end it cleanly (exit 130); a
+    LockstepError is logged as the node's error and exits 1; the node is always destroyed."""
+    try:
+        with rclpy.init(args=args):
+            runner = build()
+            try:
+                return runner.run()
+            except LockstepError as err:
+                runner.node.get_logger().error(str(err))
+                print(f'error: {err}', file=sys.stderr, flush=True)
+                return EXIT_FAILED
+            finally:
+                runner.node.destroy_node()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        return EXIT_INTERRUPTED

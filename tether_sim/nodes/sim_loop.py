@@ -1,0 +1,236 @@
+"""Simulator side of the run: publish each step, gather commands, advance.
+
+Generic over the simulation object, so the core's ``Simulation`` plugs in as is:
+``.snapshot()`` (FormationSnapshot or RigidBodySnapshot), ``.advance(commands)`` with
+``commands: dict[controller name, Command]`` held over one control interval, ``.done``,
+``.control_dt`` (s), ``.controllers`` (node names to wait for), optionally ``.reset()``.
+
+Pacing ``lockstep`` waits for every controller's reply to step k before advancing
+(deterministic); ``realtime`` advances on the wall clock at ``rate`` x real time with the latest
+reply of each controller, counting stale replies and overruns.
+"""
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.duration import Duration
+from rosgraph_msgs.msg import Clock
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+from visualization_msgs.msg import MarkerArray
+
+from tether_sim.core.snapshot import Command, FormationSnapshot
+from tether_msgs_py import conversions as cv, qos, topics
+from tether_msgs_py.description import Description
+from tether_msgs_py.lockstep import (FAILED, FINISHED, PAUSED, RUNNING, LockstepError, Manifest,
+                                     StepCollector, status_message)
+from tether_msgs_py.markers import formation_markers
+from tether_msgs_py.stamps import seconds_to_ns, stamp_ns, to_stamp
+from tether_sim.nodes.runtime import Waiter
+
+LOCKSTEP, REALTIME = 'lockstep', 'realtime'
+FINAL_ACK_TIMEOUT = Duration(seconds=2.0)   # a dead subscriber must not hold up the exit
+
+
+@dataclass
+class RunStats:
+    steps: int = 0
+    t: float = 0.0
+    stale: int = 0         # replies for a step already left behind
+    early: int = 0         # replies stamped ahead of the current step
+    rejected: int = 0      # replies that did not decode (e.g. unknown tether names)
+    overruns: int = 0      # realtime: steps that finished after their wall-clock deadline
+    held: dict = field(default_factory=dict)  # realtime: steps a controller's reply was not fresh
+
+    def as_dict(self) -> dict:
+        return dict(self.__dict__)
+
+
+class SimulatorLoop:
+    def __init__(self, node, sim, *, scenario: dict | None = None, pacing: str = LOCKSTEP,
+                 rate: float = 1.0, step_timeout: float = 5.0, startup_timeout: float = 30.0,
+                 markers_every: int = 0):
+        if pacing not in (LOCKSTEP, REALTIME):
+            raise ValueError(f'pacing must be {LOCKSTEP!r} or {REALTIME!r}, not {pacing!r}')
+        self.node, self.sim, self.pacing, self.rate = node, sim, pacing, rate
+        self.step_timeout, self.startup_timeout, self.markers_every = step_timeout, startup_timeout, markers_every
+        snap = sim.snapshot()
+        describe = Description.of_formation if isinstance(snap, FormationSnapshot) else Description.of_rigid_body
+        self.description = describe(snap, sim.control_dt, tuple(sim.controllers), scenario)
+        self.stats = RunStats()
+        self.waiter = Waiter(node)
+        self.paused, self._single_steps, self._reset_requested = False, 0, False
+
+        pub = node.create_publisher
+        self._state_pubs = {t: pub(m, t, qos.STREAM) for t, m in cv.state_types(self.description).items()}
+        self._clock_pub = pub(Clock, topics.CLOCK, qos.CLOCK)
+        self._status_pub = pub(DiagnosticArray, topics.STATUS, qos.LATCHED)
+        self._description_pub = pub(String, topics.DESCRIPTION, qos.LATCHED)
+        self._markers_pub = pub(MarkerArray, topics.MARKERS, qos.MARKERS) \
+            if markers_every and isinstance(snap, FormationSnapshot) else None
+        self._state_out, self._clock = None, Clock()
+
+        self.manifests: dict[str, Manifest] = {}
+        node.create_subscription(DiagnosticArray, topics.LOCKSTEP_READY, self._on_manifest, qos.LATCHED_READER)
+        self.collector: StepCollector | None = None
+        self._latest: dict[str, object] = {}   # realtime: last reply per command topic
+        for topic, msg_type in cv.command_types(self.description, cv.command_kinds(self.description)).items():
+            node.create_subscription(msg_type, topic, lambda m, topic=topic: self._on_command(topic, m), qos.STREAM)
+        for name, handler in ((topics.SRV_PAUSE, self._srv_pause), (topics.SRV_RESUME, self._srv_resume),
+                              (topics.SRV_STEP, self._srv_step), (topics.SRV_RESET, self._srv_reset)):
+            node.create_service(Trigger, name, handler)
+
+    # ---- protocol --------------------------------------------------------------------------
+
+    def run(self) -> RunStats:
+        """Run to ``sim.done``; raises LockstepError naming the controller and topic at fault."""
+        self._description_pub.publish(self.description.to_msg())
+        self._publish_status(RUNNING, self.sim.snapshot())
+        try:
+            self._await_manifests()
+            self.collector = StepCollector({c: self.manifests[c] for c in self.description.controllers})
+            wall0, t0 = time.monotonic(), None
+            while True:
+                snap = self.sim.snapshot()
+                if t0 is None:
+                    t0 = snap.t
+                self._publish_step(snap)
+                if self.sim.done:
+                    break
+                if self.pacing == LOCKSTEP:
+                    replies = self._await_replies(snap)
+                else:
+                    replies = self._latest_replies(snap, wall0 + (snap.t + self.sim.control_dt - t0) / self.rate)
+                self._hold_while_paused(snap)
+                if self._reset_requested:
+                    self._do_reset()
+                    wall0, t0 = time.monotonic(), None
+                    continue
+                self.sim.advance(self._decode(replies))
+                self.stats.steps += 1
+        except LockstepError as err:
+            self._publish_status(FAILED, self.sim.snapshot(), str(err))
+            raise
+        self._publish_status(FINISHED, snap)
+        self.stats.t = snap.t
+        for p in (*self._state_pubs.values(), self._status_pub):
+            p.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # the last step reaches monitor and recorder before exit
+        return self.stats
+
+    def _publish_step(self, snap) -> None:
+        self._state_out = cv.state_messages(snap, self._state_out)
+        for topic, msg in self._state_out.items():
+            self._state_pubs[topic].publish(msg)
+        self._clock.clock = to_stamp(snap.t)
+        self._clock_pub.publish(self._clock)
+        if self._markers_pub is not None and snap.step % self.markers_every == 0:
+            self._markers_pub.publish(formation_markers(snap))
+
+    def _await_manifests(self) -> None:
+        wanted = self.description.controllers
+        if not self.waiter.spin_until(lambda: all(c in self.manifests for c in wanted), self.startup_timeout):
+            missing = [c for c in wanted if c not in self.manifests]
+            raise LockstepError(f'lockstep: controller(s) {missing} never announced themselves on '
+                                f'{topics.LOCKSTEP_READY} within {self.startup_timeout} s')
+
+    def _await_replies(self, snap) -> dict:
+        self.collector.expect(seconds_to_ns(snap.t))
+        if not self.waiter.spin_until(lambda: self.collector.complete, self.step_timeout, poll_s=0.01):
+            raise LockstepError(self._timeout_message(snap))
+        return self.collector.replies()
+
+    def _timeout_message(self, snap) -> str:
+        alive = set(self.node.get_node_names())
+        lines = [f"lockstep: no command from controller '{c}' on {t} for step {snap.step} "
+                 f"(t={snap.t} s) within {self.step_timeout} s"
+                 + ('' if c in alive else f"; node '{c}' has left the ROS graph")
+                 for c, t in self.collector.missing()]
+        return '\n'.join(lines)
+
+    def _latest_replies(self, snap, deadline: float) -> dict:
+        """Realtime: spin until the wall deadline, then take each controller's newest reply."""
+        if deadline < time.monotonic():
+            self.stats.overruns += 1   # the previous step took longer than its wall interval
+        self.waiter.spin_once(0.0)
+        while (left := deadline - time.monotonic()) > 0:
+            self.waiter.spin_once(left)
+        now = seconds_to_ns(snap.t)
+        replies = {c: {} for c in self.description.controllers}
+        for topic, owner in self.collector.owner.items():
+            msg = self._latest.get(topic)
+            if msg is None or stamp_ns(msg.header.stamp) != now:
+                self.stats.held[owner] = self.stats.held.get(owner, 0) + 1
+            if msg is not None:
+                replies[owner][topic] = msg
+        return replies
+
+    def _decode(self, replies: dict) -> dict:
+        commands = {}
+        for controller, msgs in replies.items():
+            try:
+                commands[controller] = cv.command_from_messages(self.description, msgs)
+            except ValueError as err:
+                self.stats.rejected += 1
+                if self.stats.rejected == 1:
+                    self.node.get_logger().warning(f'rejected command from {controller!r}: {err} (counting further ones)')
+                commands[controller] = Command()
+        return commands
+
+    # ---- callbacks -------------------------------------------------------------------------
+
+    def _on_manifest(self, msg) -> None:
+        for manifest in Manifest.from_msg(msg):
+            if manifest.controller in self.description.controllers:
+                self.manifests[manifest.controller] = manifest
+            else:
+                self.node.get_logger().warning(f'ignoring manifest of {manifest.controller!r}: '
+                                               f'not a controller of this scenario')
+
+    def _on_command(self, topic: str, msg) -> None:
+        if self.collector is None:
+            return   # before the manifests: transient-local redelivers what matters
+        if self.pacing == LOCKSTEP:
+            self.collector.add(topic, msg)
+            self.stats.stale, self.stats.early = self.collector.stale, self.collector.early
+        else:
+            self._latest[topic] = msg
+
+    def _hold_while_paused(self, snap) -> None:
+        while self.paused and not self._single_steps and not self._reset_requested:
+            self.waiter.spin_once(0.1)
+        self._single_steps = max(0, self._single_steps - 1)
+
+    def _do_reset(self) -> None:
+        self._reset_requested = False
+        self.sim.reset()
+        self._latest.clear()
+        self.stats = RunStats()
+
+    def _publish_status(self, state: str, snap, detail: str = '') -> None:
+        self._status_pub.publish(status_message(state, snap.t, snap.step, detail))
+
+    # ---- services (std_srvs/Trigger) -------------------------------------------------------
+
+    def _srv_pause(self, _req, res):
+        self.paused, res.success, res.message = True, True, 'paused'
+        self._publish_status(PAUSED, self.sim.snapshot())
+        return res
+
+    def _srv_resume(self, _req, res):
+        self.paused, res.success, res.message = False, True, 'running'
+        self._publish_status(RUNNING, self.sim.snapshot())
+        return res
+
+    def _srv_step(self, _req, res):
+        res.success = self.paused
+        res.message = 'stepping one control interval' if self.paused else 'not paused: call pause first'
+        self._single_steps += int(self.paused)
+        return res
+
+    def _srv_reset(self, _req, res):
+        res.success = hasattr(self.sim, 'reset')
+        res.message = 'resetting to step 0' if res.success else 'this simulation cannot reset'
+        self._reset_requested = res.success
+        return res
