@@ -4,12 +4,14 @@ import random
 from tether_msgs_py import conversions as cv, topics
 from tether_msgs_py.assembler import SnapshotAssembler
 from tether_msgs_py.description import Description
+from tether_msgs_py.parts import of_message
 from test_wire_contract import assert_same_snapshot
 from wire_fixtures import CONTROL_DT, formation_snapshot
 
 
 def parts(step):
-    return list(cv.formation_messages(formation_snapshot(step, seed=step)).items())
+    msgs = cv.formation_messages(formation_snapshot(step, seed=step))
+    return [(t, of_message(m)) for t, m in msgs.items()]
 
 
 def test_interleaved_steps_each_complete_once_on_their_last_part():
@@ -39,7 +41,7 @@ def test_foreign_topics_are_ignored_and_duplicates_do_not_complete_early():
     desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
     asm = SnapshotAssembler(desc)
     p = parts(3)
-    assert asm.add(topics.CLOCK, p[0][1]) is None and asm.ignored == 1
+    assert asm.add(topics.MARKERS, p[0][1]) is None and asm.ignored == 1
     for t, m in p[:-1] + p[:-1]:
         assert asm.add(t, m) is None
     assert asm.add(*p[-1]).step == 3

@@ -3,6 +3,7 @@ import pytest
 from geometry_msgs.msg import WrenchStamped
 
 from tether_msgs_py.lockstep import LockstepError, Manifest, StepCollector
+from tether_msgs_py.parts import of_message
 from tether_msgs_py.stamps import seconds_to_ns, to_stamp
 
 A = Manifest('thrusters', ('/formation/sat1/thrust_command', '/formation/sat2/thrust_command'))
@@ -12,7 +13,7 @@ B = Manifest('reels', ('/formation/reels/command',))
 def reply(t):
     msg = WrenchStamped()
     msg.header.stamp = to_stamp(t)
-    return msg
+    return of_message(msg)
 
 
 def test_complete_only_when_every_topic_of_every_controller_replied_for_this_step():

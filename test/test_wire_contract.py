@@ -1,10 +1,11 @@
 """The wire contract without a ROS graph: exact round trips, stamps, names, manifests."""
 import numpy as np
 import pytest
+from rclpy.serialization import deserialize_message, serialize_message
 from sensor_msgs.msg import JointState
 
 from tether_sim.core.snapshot import Command
-from tether_msgs_py import conversions as cv, topics
+from tether_msgs_py import conversions as cv, parts, topics
 from tether_msgs_py.description import Description
 from tether_msgs_py.lockstep import FAILED, Manifest, status_message, status_of
 from tether_msgs_py.markers import SLACK, TAUT, formation_markers
@@ -26,17 +27,27 @@ def assert_same_snapshot(a, b):
 
 def through_wire(msgs):
     """Serialize and deserialize as DDS would, so the test sees what a subscriber gets."""
-    from rclpy.serialization import deserialize_message, serialize_message
     return {t: deserialize_message(serialize_message(m), type(m)) for t, m in msgs.items()}
+
+
+def received(msgs):
+    """The parts a receiver gets: read from raw CDR (the nodes' path) and from message objects
+    (anyone else's path); the two must agree exactly."""
+    raw = {t: parts.decode(type(m), serialize_message(m)) for t, m in msgs.items()}
+    objects = {t: parts.of_message(m) for t, m in through_wire(msgs).items()}
+    for t in msgs:
+        for a, b in zip(raw[t], objects[t]):
+            assert np.array_equal(a, b), t
+    return raw
 
 
 def test_formation_snapshot_round_trips_exactly():
     snap = formation_snapshot()
     desc = Description.of_formation(snap, CONTROL_DT, controllers=('c1',))
-    msgs = through_wire(cv.formation_messages(snap))
-    assert set(msgs) == set(cv.state_topics(desc))
-    assert_same_snapshot(cv.snapshot_from_messages(desc, msgs), snap)
-    assert cv.snapshot_from_messages(desc, msgs).tether_slack.tolist() == [True, False, False]
+    got = received(cv.formation_messages(snap))
+    assert set(got) == set(cv.state_topics(desc))
+    assert_same_snapshot(cv.snapshot_from_parts(desc, got), snap)
+    assert cv.snapshot_from_parts(desc, got).tether_slack.tolist() == [True, False, False]
 
 
 def test_one_step_shares_one_stamp_and_frames_are_named():
@@ -66,16 +77,23 @@ def test_joint_state_in_another_order_is_reordered():
                                       position=[tethers.position[i] for i in perm],
                                       velocity=[tethers.velocity[i] for i in perm],
                                       effort=[tethers.effort[i] for i in perm])
-    assert_same_snapshot(cv.formation_snapshot(desc, msgs), snap)
+    assert_same_snapshot(cv.formation_snapshot(desc, received(msgs)), snap)
 
 
 @pytest.mark.parametrize('rotors', [0, 3])
 def test_rigid_body_snapshot_round_trips_exactly(rotors):
     snap = rigid_snapshot(rotors=rotors)
     desc = Description.of_rigid_body(snap, CONTROL_DT)
-    msgs = through_wire(cv.state_messages(snap))
-    assert set(msgs) == set(cv.state_topics(desc))
-    assert_same_snapshot(cv.snapshot_from_messages(desc, msgs), snap)
+    got = received(cv.state_messages(snap))
+    assert set(got) == set(cv.state_topics(desc))
+    assert_same_snapshot(cv.snapshot_from_parts(desc, got), snap)
+
+
+def test_non_little_endian_cdr_is_refused_not_misread():
+    data = bytearray(serialize_message(cv.formation_messages(formation_snapshot())[topics.TETHERS]))
+    data[1] = 0   # CDR_BE
+    with pytest.raises(ValueError, match='little-endian'):
+        parts.decode(JointState, bytes(data))
 
 
 def test_description_round_trips():
@@ -99,10 +117,10 @@ def test_commands_round_trip_exactly(outputs):
     cmd = Command(thrust=rng.standard_normal((3, 3)) if 'thrust' in outputs else None,
                   unstretched_length=rng.random(3) * 1e4 if 'reels' in outputs else None,
                   torque=rng.standard_normal(3) if 'torque' in outputs else None)
-    msgs = through_wire(cv.command_messages(cmd, snap.t, desc, outputs))
-    assert tuple(msgs) == cv.command_topics(desc, outputs)
-    assert {stamp_ns(m.header.stamp) for m in msgs.values()} == {seconds_to_ns(snap.t)}
-    back = cv.command_from_messages(desc, msgs)
+    got = received(cv.command_messages(cmd, snap.t, desc, outputs))
+    assert tuple(got) == cv.command_topics(desc, outputs)
+    assert {p.ns for p in got.values()} == {seconds_to_ns(snap.t)}
+    back = cv.command_from_parts(desc, got)
     for field in ('thrust', 'unstretched_length', 'torque'):
         x, y = getattr(cmd, field), getattr(back, field)
         assert (x is None and y is None) or np.array_equal(x, y), field
@@ -112,7 +130,7 @@ def test_absent_command_parts_still_send_a_neutral_message():
     desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
     msgs = cv.command_messages(Command(), 0.0, desc, ('thrust', 'reels'))
     assert len(msgs) == 4
-    back = cv.command_from_messages(desc, msgs)
+    back = cv.command_from_parts(desc, received(msgs))
     assert np.array_equal(back.thrust, np.zeros((3, 3))) and back.unstretched_length is None
 
 
@@ -120,7 +138,7 @@ def test_reel_command_for_unknown_tether_is_rejected():
     desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
     bad = JointState(name=['tether12', 'tether99'], position=[1.0, 2.0])
     with pytest.raises(ValueError, match='tether99'):
-        cv.command_from_messages(desc, {topics.REELS_COMMAND: bad})
+        cv.command_from_parts(desc, received({topics.REELS_COMMAND: bad}))
 
 
 def test_markers_tell_taut_from_slack():

@@ -14,6 +14,7 @@ import argparse
 import json
 import os
 import sys
+import time
 
 import numpy as np
 
@@ -113,8 +114,10 @@ def main(argv=None) -> int:
 
             def run(self):
                 print('SIM_READY', flush=True)
+                cpu0 = time.process_time()
                 stats = self.loop.run()
-                print('SIM_RESULT', json.dumps({**digest(self.sim.snapshot()), 'stats': stats.as_dict()}), flush=True)
+                print('SIM_RESULT', json.dumps({**digest(self.sim.snapshot()), 'stats': stats.as_dict(),
+                                                'cpu_s': time.process_time() - cpu0}), flush=True)
                 return 0
         return node_main(Runner)
 
@@ -135,8 +138,9 @@ def main(argv=None) -> int:
 
             def run(self):
                 print('CONTROLLER_READY', flush=True)
+                cpu0 = time.process_time()
                 code = self.loop.run()
-                print('CONTROLLER_RESULT', json.dumps({'replies': self.loop.replies}), flush=True)
+                print('CONTROLLER_RESULT', json.dumps({'replies': self.loop.replies, 'cpu_s': time.process_time() - cpu0}), flush=True)
                 return code
         return node_main(Runner)
 
@@ -150,10 +154,12 @@ def main(argv=None) -> int:
 
         def run(self):
             print('MONITOR_READY', flush=True)
+            cpu0 = time.process_time()
             code = self.loop.run()
             print('MONITOR_RESULT', json.dumps({'steps': [s.step for s in self.seen],
                                                 'dropped': self.loop.assembler.dropped,
-                                                'last': digest(self.seen[-1])}), flush=True)
+                                                'last': digest(self.seen[-1]),
+                                                'cpu_s': time.process_time() - cpu0}), flush=True)
             return code
     return node_main(Runner)
 

@@ -8,27 +8,27 @@ falls behind loses old steps visibly instead of growing without bound.
 """
 from __future__ import annotations
 
-from tether_msgs_py.conversions import snapshot_from_messages, state_topics
+from tether_msgs_py.conversions import snapshot_from_parts, state_topics
 from tether_msgs_py.description import Description
-from tether_msgs_py.stamps import stamp_ns
 
 
 class SnapshotAssembler:
     def __init__(self, description: Description):
         self.description = description
         self.parts = frozenset(state_topics(description))
-        self._pending: dict[int, dict] = {}   # stamp ns -> {topic: msg}
+        self._pending: dict[int, dict] = {}   # stamp ns -> {topic: part}
         self.dropped = 0                       # incomplete stamps given up
         self.ignored = 0                       # messages on topics that are no part of a step
 
-    def add(self, topic: str, msg):
-        """Feed one received message; returns the snapshot its arrival completed, else None."""
+    def add(self, topic: str, part):
+        """Feed one received part (``parts.decode``/``of_message``); returns the snapshot its
+        arrival completed, else None."""
         if topic not in self.parts:
             self.ignored += 1
             return None
-        ns = stamp_ns(msg.header.stamp)
+        ns = part.ns
         parts = self._pending.setdefault(ns, {})
-        parts[topic] = msg
+        parts[topic] = part
         if len(parts) < len(self.parts):
             return None
         del self._pending[ns]
@@ -36,7 +36,7 @@ class SnapshotAssembler:
         for k in stale:
             del self._pending[k]
         self.dropped += len(stale)
-        return snapshot_from_messages(self.description, parts)
+        return snapshot_from_parts(self.description, parts)
 
     def reset(self) -> None:
         """Forget partial steps (the simulator was reset: stamps restart)."""

@@ -2,7 +2,8 @@
 
 State messages of one step are keyed by topic (``dict[topic, msg]``) and all carry the same
 ``header.stamp`` = t_k (see ``stamps``); the ``Description`` supplies what messages do not
-carry (names, pairs, masses, control interval). ``tether_slack`` is not sent: the seam defines
+carry (names, pairs, masses, control interval). Receivers rebuild from ``parts`` (the fields
+read from a message object or directly from CDR bytes), keyed by topic the same way. ``tether_slack`` is not sent: the seam defines
 it as ``length < unstretched_length`` and both travel exactly, so the receiver derives it and
 the two can never disagree.
 
@@ -21,7 +22,7 @@ from sensor_msgs.msg import JointState
 from tether_sim.core.snapshot import Command, FormationSnapshot, RigidBodySnapshot
 from tether_msgs_py import topics
 from tether_msgs_py.description import FORMATION, Description
-from tether_msgs_py.stamps import ns_to_seconds, stamp_headers, stamp_ns, step_of
+from tether_msgs_py.stamps import ns_to_seconds, stamp_headers, step_of
 
 THRUST, REELS, TORQUE = 'thrust', 'reels', 'torque'   # command kinds a controller may output
 
@@ -34,12 +35,12 @@ def _frozen(values, shape=None) -> np.ndarray:
     return a
 
 
-def _ordered(msg: JointState, names: Sequence[str], field: str) -> np.ndarray:
-    """A JointState field in ``names`` order (senders may list joints in any order)."""
-    values = np.array(getattr(msg, field), dtype=float)
-    if tuple(msg.name) == tuple(names):
+def _ordered(part, names: Sequence[str], field: str) -> np.ndarray:
+    """A JointPart field in ``names`` order (senders may list joints in any order)."""
+    values = getattr(part, field)
+    if part.name == tuple(names):
         return values
-    index = {n: i for i, n in enumerate(msg.name)}
+    index = {n: i for i, n in enumerate(part.name)}
     missing = [n for n in names if n not in index]
     if missing:
         raise ValueError(f'JointState lacks {missing}')
@@ -57,10 +58,12 @@ def _set_odometry(msg: Odometry, child: str, position, velocity,
     ang.x, ang.y, ang.z = (float(v) for v in omega)
 
 
-def _odometry_arrays(msg: Odometry):
-    p, q = msg.pose.pose.position, msg.pose.pose.orientation
-    lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
-    return (p.x, p.y, p.z), (q.x, q.y, q.z, q.w), (lin.x, lin.y, lin.z), (ang.x, ang.y, ang.z)
+def _slot(out: dict, topic: str, msg_type):
+    """The message to refill for ``topic``, allocated on first use."""
+    msg = out.get(topic)
+    if msg is None:
+        msg = out[topic] = msg_type()
+    return msg
 
 
 def _vector3(msg, values) -> None:
@@ -87,24 +90,23 @@ def formation_messages(snap: FormationSnapshot, out: dict | None = None) -> dict
     return out
 
 
-def formation_snapshot(description: Description, msgs: Mapping) -> FormationSnapshot:
-    """Rebuild the snapshot from one step's ``{topic: msg}`` (all parts, same stamp)."""
+def formation_snapshot(description: Description, parts: Mapping) -> FormationSnapshot:
+    """Rebuild the snapshot from one step's ``{topic: part}`` (all parts, same stamp)."""
     names = description.tether_names
-    odoms = [_odometry_arrays(msgs[topics.odom(b)]) for b in description.body_names]
-    tethers, reels = msgs[topics.TETHERS], msgs[topics.REELS_STATE]
-    ns = stamp_ns(tethers.header.stamp)
+    odoms = [parts[topics.odom(b)] for b in description.body_names]
+    tethers, reels = parts[topics.TETHERS], parts[topics.REELS_STATE]
     length = _frozen(_ordered(tethers, names, 'position'))
     unstretched = _frozen(_ordered(reels, names, 'position'))
     n = len(description.body_names)
     slack = length < unstretched
     slack.flags.writeable = False
     return FormationSnapshot(
-        step=step_of(ns, description.control_dt), t=ns_to_seconds(ns),
+        step=step_of(tethers.ns, description.control_dt), t=ns_to_seconds(tethers.ns),
         body_names=tuple(description.body_names), tether_names=tuple(names),
         tether_pairs=np.array(description.tether_pairs, dtype=int).reshape(len(names), 2),
         masses=_frozen(description.masses),
-        position=_frozen([o[0] for o in odoms], (n, 3)),
-        velocity=_frozen([o[2] for o in odoms], (n, 3)),
+        position=_frozen([o.position for o in odoms], (n, 3)),
+        velocity=_frozen([o.linear for o in odoms], (n, 3)),
         tether_length=length,
         tether_rate=_frozen(_ordered(tethers, names, 'velocity')),
         tether_tension=_frozen(_ordered(tethers, names, 'effort')),
@@ -135,16 +137,15 @@ def rigid_body_messages(snap: RigidBodySnapshot, out: dict | None = None) -> dic
     return out
 
 
-def rigid_body_snapshot(description: Description, msgs: Mapping) -> RigidBodySnapshot:
-    position, quaternion, velocity, omega = _odometry_arrays(msgs[topics.RIGID_ODOM])
-    ns = stamp_ns(msgs[topics.RIGID_ODOM].header.stamp)
-    euler, h = msgs[topics.RIGID_EULER_313].vector, msgs[topics.RIGID_ANGULAR_MOMENTUM].vector
+def rigid_body_snapshot(description: Description, parts: Mapping) -> RigidBodySnapshot:
+    odom = parts[topics.RIGID_ODOM]
     return RigidBodySnapshot(
-        step=step_of(ns, description.control_dt), t=ns_to_seconds(ns),
-        position=_frozen(position), velocity=_frozen(velocity),
-        euler_313=_frozen((euler.x, euler.y, euler.z)), omega_body=_frozen(omega),
-        quaternion_ib=_frozen(quaternion), angular_momentum=_frozen((h.x, h.y, h.z)),
-        rotor_rates=_frozen(_ordered(msgs[topics.RIGID_ROTORS], rotor_names(description.n_rotors),
+        step=step_of(odom.ns, description.control_dt), t=ns_to_seconds(odom.ns),
+        position=_frozen(odom.position), velocity=_frozen(odom.linear),
+        euler_313=_frozen(parts[topics.RIGID_EULER_313].vector), omega_body=_frozen(odom.angular),
+        quaternion_ib=_frozen(odom.orientation),
+        angular_momentum=_frozen(parts[topics.RIGID_ANGULAR_MOMENTUM].vector),
+        rotor_rates=_frozen(_ordered(parts[topics.RIGID_ROTORS], rotor_names(description.n_rotors),
                                      'velocity')))
 
 
@@ -167,10 +168,10 @@ def state_messages(snap, out: dict | None = None) -> dict:
     return rigid_body_messages(snap, out)
 
 
-def snapshot_from_messages(description: Description, msgs: Mapping):
+def snapshot_from_parts(description: Description, parts: Mapping):
     if description.kind == FORMATION:
-        return formation_snapshot(description, msgs)
-    return rigid_body_snapshot(description, msgs)
+        return formation_snapshot(description, parts)
+    return rigid_body_snapshot(description, parts)
 
 
 # ---- commands --------------------------------------------------------------------------------
@@ -204,7 +205,7 @@ def wrench_messages(force: np.ndarray | None, t: float, description: Description
     """Per-body WrenchStamped (force in N, eci; None = zero), e.g. thrust command or applied."""
     if out is None:
         out = {}
-    msgs = [out.setdefault(topic_of(b), WrenchStamped()) for b in description.body_names]
+    msgs = [_slot(out, topic_of(b), WrenchStamped) for b in description.body_names]
     for i, msg in enumerate(msgs):
         _vector3(msg.wrench.force, (0.0, 0.0, 0.0) if force is None else force[i])
     stamp_headers(msgs, t, topics.FRAME_ECI)
@@ -223,7 +224,7 @@ def command_messages(command: Command, t: float, description: Description, outpu
     if THRUST in outputs:
         wrench_messages(command.thrust, t, description, topics.thrust_command, out)
     if REELS in outputs:
-        reels = out.setdefault(topics.REELS_COMMAND, JointState())
+        reels = _slot(out, topics.REELS_COMMAND, JointState)
         if command.unstretched_length is None:
             reels.name, reels.position = [], []
         else:
@@ -231,34 +232,32 @@ def command_messages(command: Command, t: float, description: Description, outpu
             reels.position = np.asarray(command.unstretched_length, dtype=float)
         stamp_headers([reels], t, topics.FRAME_ECI)
     if TORQUE in outputs:
-        wrench = out.setdefault(topics.RIGID_TORQUE_COMMAND, WrenchStamped())
+        wrench = _slot(out, topics.RIGID_TORQUE_COMMAND, WrenchStamped)
         _vector3(wrench.wrench.torque, (0.0, 0.0, 0.0) if command.torque is None else command.torque)
         stamp_headers([wrench], t, topics.FRAME_RIGID_BODY)
     return out
 
 
-def command_from_messages(description: Description, msgs: Mapping) -> Command:
-    """One controller's Command from its messages of one step (topics it did not send: None).
+def command_from_parts(description: Description, parts: Mapping) -> Command:
+    """One controller's Command from its parts of one step (topics it did not send: None).
 
     Raises ValueError on a reel command naming unknown tethers or leaving some out.
     """
     thrust = None
     bodies = description.body_names
-    if any(topics.thrust_command(b) in msgs for b in bodies):
+    if any(topics.thrust_command(b) in parts for b in bodies):
         thrust = np.zeros((len(bodies), 3))
         for i, b in enumerate(bodies):
-            if (msg := msgs.get(topics.thrust_command(b))) is not None:
-                f = msg.wrench.force
-                thrust[i] = (f.x, f.y, f.z)
+            if (part := parts.get(topics.thrust_command(b))) is not None:
+                thrust[i] = part.force
     unstretched = None
-    reels = msgs.get(topics.REELS_COMMAND)
+    reels = parts.get(topics.REELS_COMMAND)
     if reels is not None and len(reels.name):
         unknown = set(reels.name) - set(description.tether_names)
         if unknown:
             raise ValueError(f'reel command for unknown tethers {sorted(unknown)}')
-        unstretched = _ordered(reels, description.tether_names, 'position')
+        unstretched = np.array(_ordered(reels, description.tether_names, 'position'))
     torque = None
-    if (msg := msgs.get(topics.RIGID_TORQUE_COMMAND)) is not None:
-        tq = msg.wrench.torque
-        torque = np.array((tq.x, tq.y, tq.z))
+    if (part := parts.get(topics.RIGID_TORQUE_COMMAND)) is not None:
+        torque = np.array(part.torque)
     return Command(thrust=thrust, unstretched_length=unstretched, torque=torque)

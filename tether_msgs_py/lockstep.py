@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from std_msgs.msg import Header
 
-from tether_msgs_py.stamps import stamp_ns, to_stamp
+from tether_msgs_py.stamps import to_stamp
 
 MANIFEST_KEY = 'command_topics'
 
@@ -60,19 +60,20 @@ class StepCollector:
         self.stale = 0     # replies for a step already advanced past
         self.early = 0     # replies stamped after the current step (out of order)
         self._ns = None
-        self._got: dict[str, object] = {}
+        self._got: dict[str, object] = {}   # topic -> part of the current step
 
     def expect(self, ns: int) -> None:
         """Start collecting for the step stamped ``ns`` (forgets earlier replies)."""
         self._ns = ns
         self._got = {}
 
-    def add(self, topic: str, msg) -> None:
+    def add(self, topic: str, part) -> None:
+        """Feed one reply part (``tether_msgs_py.parts``)."""
         if topic not in self.owner:
             return
-        ns = stamp_ns(msg.header.stamp)
+        ns = part.ns
         if ns == self._ns:
-            self._got[topic] = msg
+            self._got[topic] = part
         elif self._ns is None or ns < self._ns:
             self.stale += 1
         else:
@@ -87,10 +88,10 @@ class StepCollector:
         return [(c, t) for t, c in self.owner.items() if t not in self._got]
 
     def replies(self) -> dict[str, dict]:
-        """{controller: {topic: msg}} of the current step, in the order controllers were named."""
+        """{controller: {topic: part}} of the current step, in the order controllers were named."""
         out = {name: {} for name in self.controllers}
-        for topic, msg in self._got.items():
-            out[self.owner[topic]][topic] = msg
+        for topic, part in self._got.items():
+            out[self.owner[topic]][topic] = part
         return out
 
 

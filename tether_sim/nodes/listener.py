@@ -16,7 +16,7 @@ from tether_msgs_py import conversions as cv, qos, topics
 from tether_msgs_py.assembler import SnapshotAssembler
 from tether_msgs_py.description import Description
 from tether_msgs_py.lockstep import FAILED, FINISHED, status_of
-from tether_sim.nodes.runtime import EXIT_OK, Waiter
+from tether_sim.nodes.runtime import EXIT_OK, Waiter, subscribe_parts
 
 
 class SnapshotListener:
@@ -42,11 +42,10 @@ class SnapshotListener:
         if self.on_description is not None:
             self.on_description(self.description)
         for topic, msg_type in cv.state_types(self.description).items():
-            self.node.create_subscription(msg_type, topic, lambda m, topic=topic: self._on_state(topic, m),
-                                          qos.STREAM)
+            subscribe_parts(self.node, msg_type, topic, self._on_state, qos.STREAM)
 
-    def _on_state(self, topic, msg) -> None:
-        snap = self.assembler.add(topic, msg)
+    def _on_state(self, topic, part) -> None:
+        snap = self.assembler.add(topic, part)
         if snap is not None:
             self.on_snapshot(snap)
 

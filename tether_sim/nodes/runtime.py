@@ -20,6 +20,7 @@ from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerGuardCondition
 from rclpy.subscription import Subscription
 
+from tether_msgs_py import parts
 from tether_msgs_py.lockstep import LockstepError
 
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
@@ -29,6 +30,13 @@ def make_node(name: str, *, use_sim_time: bool) -> Node:
     """A node with use_sim_time fixed by its role: the simulator owns /clock (False), every
     other node follows it (True), so stamps and node clocks agree in lockstep and replay."""
     return rclpy.create_node(name, parameter_overrides=[Parameter('use_sim_time', value=use_sim_time)])
+
+
+def subscribe_parts(node: Node, msg_type, topic: str, callback: Callable, qos) -> None:
+    """Raw subscription whose callback gets ``(topic, part)``: the CDR bytes are read directly
+    (tether_msgs_py.parts), skipping rclpy's deserialization into message objects."""
+    node.create_subscription(msg_type, topic, lambda data: callback(topic, parts.decode(msg_type, data)),
+                             qos, raw=True)
 
 
 class Waiter:

@@ -1,8 +1,8 @@
 """Simulator side of the run: publish each step, gather commands, advance.
 
 Generic over the simulation object, so the core's ``Simulation`` plugs in as is:
-``.snapshot()`` (FormationSnapshot or RigidBodySnapshot), ``.advance(commands)`` with
-``commands: dict[controller name, Command]`` held over one control interval, ``.done``,
+``.snapshot()`` (FormationSnapshot or RigidBodySnapshot), ``.advance(commands) -> snapshot``
+with ``commands: dict[controller name, Command]`` held over one control interval, ``.done``,
 ``.control_dt`` (s), ``.controllers`` (node names to wait for), optionally ``.reset()``.
 
 Pacing ``lockstep`` waits for every controller's reply to step k before advancing
@@ -27,8 +27,8 @@ from tether_msgs_py.description import Description
 from tether_msgs_py.lockstep import (FAILED, FINISHED, PAUSED, RUNNING, LockstepError, Manifest,
                                      StepCollector, status_message)
 from tether_msgs_py.markers import formation_markers
-from tether_msgs_py.stamps import seconds_to_ns, stamp_ns, to_stamp
-from tether_sim.nodes.runtime import Waiter
+from tether_msgs_py.stamps import seconds_to_ns, to_stamp
+from tether_sim.nodes.runtime import Waiter, subscribe_parts
 
 LOCKSTEP, REALTIME = 'lockstep', 'realtime'
 FINAL_ACK_TIMEOUT = Duration(seconds=2.0)   # a dead subscriber must not hold up the exit
@@ -43,6 +43,7 @@ class RunStats:
     rejected: int = 0      # replies that did not decode (e.g. unknown tether names)
     overruns: int = 0      # realtime: steps that finished after their wall-clock deadline
     held: dict = field(default_factory=dict)  # realtime: steps a controller's reply was not fresh
+    wall_s: float = 0.0    # wall time from the first step published to the last
 
     def as_dict(self) -> dict:
         return dict(self.__dict__)
@@ -75,9 +76,9 @@ class SimulatorLoop:
         self.manifests: dict[str, Manifest] = {}
         node.create_subscription(DiagnosticArray, topics.LOCKSTEP_READY, self._on_manifest, qos.LATCHED_READER)
         self.collector: StepCollector | None = None
-        self._latest: dict[str, object] = {}   # realtime: last reply per command topic
+        self._latest: dict[str, object] = {}   # realtime: last reply part per command topic
         for topic, msg_type in cv.command_types(self.description, cv.command_kinds(self.description)).items():
-            node.create_subscription(msg_type, topic, lambda m, topic=topic: self._on_command(topic, m), qos.STREAM)
+            subscribe_parts(node, msg_type, topic, self._on_command, qos.STREAM)
         for name, handler in ((topics.SRV_PAUSE, self._srv_pause), (topics.SRV_RESUME, self._srv_resume),
                               (topics.SRV_STEP, self._srv_step), (topics.SRV_RESET, self._srv_reset)):
             node.create_service(Trigger, name, handler)
@@ -91,11 +92,9 @@ class SimulatorLoop:
         try:
             self._await_manifests()
             self.collector = StepCollector({c: self.manifests[c] for c in self.description.controllers})
-            wall0, t0 = time.monotonic(), None
+            snap = self.sim.snapshot()
+            wall0, t0 = time.monotonic(), snap.t
             while True:
-                snap = self.sim.snapshot()
-                if t0 is None:
-                    t0 = snap.t
                 self._publish_step(snap)
                 if self.sim.done:
                     break
@@ -103,18 +102,18 @@ class SimulatorLoop:
                     replies = self._await_replies(snap)
                 else:
                     replies = self._latest_replies(snap, wall0 + (snap.t + self.sim.control_dt - t0) / self.rate)
-                self._hold_while_paused(snap)
+                self._hold_while_paused()
                 if self._reset_requested:
-                    self._do_reset()
-                    wall0, t0 = time.monotonic(), None
+                    snap = self._do_reset()
+                    wall0, t0 = time.monotonic(), snap.t
                     continue
-                self.sim.advance(self._decode(replies))
+                snap = self.sim.advance(self._decode(replies))
                 self.stats.steps += 1
         except LockstepError as err:
             self._publish_status(FAILED, self.sim.snapshot(), str(err))
             raise
         self._publish_status(FINISHED, snap)
-        self.stats.t = snap.t
+        self.stats.t, self.stats.wall_s = snap.t, time.monotonic() - wall0
         for p in (*self._state_pubs.values(), self._status_pub):
             p.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # the last step reaches monitor and recorder before exit
         return self.stats
@@ -159,18 +158,18 @@ class SimulatorLoop:
         now = seconds_to_ns(snap.t)
         replies = {c: {} for c in self.description.controllers}
         for topic, owner in self.collector.owner.items():
-            msg = self._latest.get(topic)
-            if msg is None or stamp_ns(msg.header.stamp) != now:
+            part = self._latest.get(topic)
+            if part is None or part.ns != now:
                 self.stats.held[owner] = self.stats.held.get(owner, 0) + 1
-            if msg is not None:
-                replies[owner][topic] = msg
+            if part is not None:
+                replies[owner][topic] = part
         return replies
 
     def _decode(self, replies: dict) -> dict:
         commands = {}
-        for controller, msgs in replies.items():
+        for controller, parts in replies.items():
             try:
-                commands[controller] = cv.command_from_messages(self.description, msgs)
+                commands[controller] = cv.command_from_parts(self.description, parts)
             except ValueError as err:
                 self.stats.rejected += 1
                 if self.stats.rejected == 1:
@@ -188,25 +187,26 @@ class SimulatorLoop:
                 self.node.get_logger().warning(f'ignoring manifest of {manifest.controller!r}: '
                                                f'not a controller of this scenario')
 
-    def _on_command(self, topic: str, msg) -> None:
+    def _on_command(self, topic: str, part) -> None:
         if self.collector is None:
             return   # before the manifests: transient-local redelivers what matters
         if self.pacing == LOCKSTEP:
-            self.collector.add(topic, msg)
+            self.collector.add(topic, part)
             self.stats.stale, self.stats.early = self.collector.stale, self.collector.early
         else:
-            self._latest[topic] = msg
+            self._latest[topic] = part
 
-    def _hold_while_paused(self, snap) -> None:
+    def _hold_while_paused(self) -> None:
         while self.paused and not self._single_steps and not self._reset_requested:
             self.waiter.spin_once(0.1)
         self._single_steps = max(0, self._single_steps - 1)
 
-    def _do_reset(self) -> None:
+    def _do_reset(self):
         self._reset_requested = False
         self.sim.reset()
         self._latest.clear()
         self.stats = RunStats()
+        return self.sim.snapshot()
 
     def _publish_status(self, state: str, snap, detail: str = '') -> None:
         self._status_pub.publish(status_message(state, snap.t, snap.step, detail))
