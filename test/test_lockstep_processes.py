@@ -37,7 +37,9 @@ def test_lockstep_equals_in_process_run_bit_for_bit_every_time(ros_processes):
         assert stats['steps'] == steps and stats['stale'] == 0 and stats['early'] == 0
         seen = result(monitor, 'MONITOR_RESULT')
         assert seen['steps'] == list(range(steps + 1)) and state(seen['last']) == state(expected)
-        assert result(controller, 'CONTROLLER_RESULT')['replies'] >= steps
+        ctl = result(controller, 'CONTROLLER_RESULT')
+        assert ctl['replies'] >= steps
+        assert ctl['use_sim_time'] and 0 < ctl['clock_ns'] <= round(expected['t'] * 1e9)  # sim time
 
 
 def test_two_controllers_split_the_actuators(ros_processes):
@@ -89,3 +91,35 @@ def test_realtime_pacing_follows_the_wall_clock_with_latest_commands(ros_process
     assert got['step'] == 20 and sim.wait() == 0
     # the first steps may run before the controller's first reply arrived: held, never lost
     assert set(got['stats']['held']) <= {'toy_ctl'}
+
+
+def call(procs, service):
+    return result(procs.python(service, 'test/call_service.py', service), 'SERVICE_RESULT')
+
+
+def test_services_pause_step_reset_resume(ros_processes):
+    steps = 100000
+    ros_processes.python('controller', TOY, 'controller')
+    sim = ros_processes.python('sim', TOY, 'sim', '--steps', str(steps))
+    sim.wait_for_line('SIM_READY')
+    assert call(ros_processes, '/simulator/step') == {'success': False, 'message': 'not paused: call pause first'}
+    assert call(ros_processes, '/simulator/pause')['success']
+    assert call(ros_processes, '/simulator/step')['success']
+    assert call(ros_processes, '/simulator/reset')['success']
+    assert call(ros_processes, '/simulator/resume')['success']
+    sim.signal(signal.SIGINT)
+    assert sim.wait() == 130
+
+
+def test_reset_mid_run_restarts_it_and_it_still_ends_equal_to_in_process(ros_processes):
+    steps = 200
+    expected = inprocess(ros_processes, steps)
+    ros_processes.python('controller', TOY, 'controller')
+    sim = ros_processes.python('sim', TOY, 'sim', '--steps', str(steps), '--paused')
+    sim.wait_for_line('SIM_READY')
+    for _ in range(3):
+        assert call(ros_processes, '/simulator/step')['success']
+    assert call(ros_processes, '/simulator/reset')['success']
+    assert call(ros_processes, '/simulator/resume')['success']
+    got = result(sim, 'SIM_RESULT')
+    assert state(got) == state(expected) and sim.wait() == 0

@@ -3,7 +3,7 @@
 The dynamics are a deliberately trivial numpy stand-in (three masses on springs to the origin,
 tethers as distances) with the interface the core's Simulation has, so the real thing plugs
 into SimulatorLoop the same way. Usage:
-  toy_lockstep.py sim --steps N [--controllers a,b] [--pacing realtime --rate R]
+  toy_lockstep.py sim --steps N [--controllers a,b] [--pacing realtime --rate R] [--paused]
   toy_lockstep.py controller --name a [--outputs thrust,reels] [--die-at-step K]
   toy_lockstep.py monitor | inprocess --steps N
 Each prints one JSON line prefixed by its role (``SIM_RESULT``, ``MONITOR_RESULT``, ...).
@@ -90,6 +90,7 @@ def main(argv=None) -> int:
     p.add_argument('--rate', type=float, default=1.0)
     p.add_argument('--step-timeout', type=float, default=5.0)
     p.add_argument('--die-at-step', type=int, default=-1)
+    p.add_argument('--paused', action='store_true')
     a = p.parse_args(argv)
     controllers = tuple(c for c in a.controllers.split(',') if c)
 
@@ -110,7 +111,8 @@ def main(argv=None) -> int:
                 self.node = make_node('toy_sim', use_sim_time=False)
                 self.sim = ToyFormation(a.steps, controllers)
                 self.loop = SimulatorLoop(self.node, self.sim, pacing=a.pacing, rate=a.rate,
-                                          step_timeout=a.step_timeout, startup_timeout=30.0)
+                                          step_timeout=a.step_timeout, startup_timeout=30.0,
+                                          start_paused=a.paused)
 
             def run(self):
                 print('SIM_READY', flush=True)
@@ -140,7 +142,10 @@ def main(argv=None) -> int:
                 print('CONTROLLER_READY', flush=True)
                 cpu0 = time.process_time()
                 code = self.loop.run()
-                print('CONTROLLER_RESULT', json.dumps({'replies': self.loop.replies, 'cpu_s': time.process_time() - cpu0}), flush=True)
+                print('CONTROLLER_RESULT', json.dumps({
+                    'replies': self.loop.replies, 'cpu_s': time.process_time() - cpu0,
+                    'use_sim_time': self.node.get_parameter('use_sim_time').value,
+                    'clock_ns': self.node.get_clock().now().nanoseconds}), flush=True)
                 return code
         return node_main(Runner)
 

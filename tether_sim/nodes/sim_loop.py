@@ -52,7 +52,7 @@ class RunStats:
 class SimulatorLoop:
     def __init__(self, node, sim, *, scenario: dict | None = None, pacing: str = LOCKSTEP,
                  rate: float = 1.0, step_timeout: float = 5.0, startup_timeout: float = 30.0,
-                 markers_every: int = 0):
+                 markers_every: int = 0, start_paused: bool = False):
         if pacing not in (LOCKSTEP, REALTIME):
             raise ValueError(f'pacing must be {LOCKSTEP!r} or {REALTIME!r}, not {pacing!r}')
         self.node, self.sim, self.pacing, self.rate = node, sim, pacing, rate
@@ -62,7 +62,7 @@ class SimulatorLoop:
         self.description = describe(snap, sim.control_dt, tuple(sim.controllers), scenario)
         self.stats = RunStats()
         self.waiter = Waiter(node)
-        self.paused, self._single_steps, self._reset_requested = False, 0, False
+        self.paused, self._single_steps, self._reset_requested = start_paused, 0, False
 
         pub = node.create_publisher
         self._state_pubs = {t: pub(m, t, qos.STREAM) for t, m in cv.state_types(self.description).items()}
@@ -88,7 +88,7 @@ class SimulatorLoop:
     def run(self) -> RunStats:
         """Run to ``sim.done``; raises LockstepError naming the controller and topic at fault."""
         self._description_pub.publish(self.description.to_msg())
-        self._publish_status(RUNNING, self.sim.snapshot())
+        self._publish_status(PAUSED if self.paused else RUNNING, self.sim.snapshot())
         try:
             self._await_manifests()
             self.collector = StepCollector({c: self.manifests[c] for c in self.description.controllers})
