@@ -88,10 +88,6 @@ class Waiter:
             self.spin_once(min(poll_s, left))
         return True
 
-    def destroy(self) -> None:
-        self.executor.shutdown(timeout_sec=0.0)
-        self._sigint.destroy()
-
 
 def _drain(sub: Subscription) -> None:
     """Take every queued message (fewer waits than one per message) and run the callback."""
