@@ -141,6 +141,13 @@ def test_reel_command_for_unknown_tether_is_rejected():
         cv.command_from_parts(desc, received({topics.REELS_COMMAND: bad}))
 
 
+def test_reel_command_without_positions_is_rejected():
+    desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
+    bad = JointState(name=list(desc.tether_names))
+    with pytest.raises(ValueError, match='3 names but 0 position'):
+        cv.command_from_parts(desc, received({topics.REELS_COMMAND: bad}))
+
+
 def test_markers_tell_taut_from_slack():
     snap = formation_snapshot()
     lines = formation_markers(snap).markers[1]

@@ -38,6 +38,8 @@ def _frozen(values, shape=None) -> np.ndarray:
 def _ordered(part, names: Sequence[str], field: str) -> np.ndarray:
     """A JointPart field in ``names`` order (senders may list joints in any order)."""
     values = getattr(part, field)
+    if len(values) != len(part.name):
+        raise ValueError(f'JointState has {len(part.name)} names but {len(values)} {field} values')
     if part.name == tuple(names):
         return values
     index = {n: i for i, n in enumerate(part.name)}
