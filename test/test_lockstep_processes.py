@@ -64,10 +64,12 @@ def test_killed_controller_stops_the_run_naming_controller_and_topic(ros_process
     assert '/formation/reels/command' in sim.output
 
 
-def test_missing_controller_is_named_at_startup(ros_processes):
-    sim = ros_processes.python('sim', TOY, 'sim', '--controllers', 'toy_ctl,nobody')
-    ros_processes.python('controller', TOY, 'controller')
+def test_missing_controller_is_named_at_startup_and_followers_stop_too(ros_processes):
+    sim = ros_processes.python('sim', TOY, 'sim', '--controllers', 'toy_ctl,nobody', '--startup-timeout', '3')
+    controller = ros_processes.python('controller', TOY, 'controller')
     sim.wait_for_line(r"controller\(s\) \['nobody'\] never announced", timeout=60)
+    assert sim.wait() == 1
+    assert controller.wait() == 0   # told by the latched 'failed' status
 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
@@ -79,7 +81,7 @@ def test_signals_end_every_node_cleanly(ros_processes, sig):
         proc.wait_for_line(tag)
     for proc in (sim, controller, monitor):
         proc.signal(sig)
-        assert proc.wait(15) == 130
+        assert proc.wait(15) == 130, proc.output
         assert not proc.alive()
     assert 'Traceback' not in sim.output + controller.output + monitor.output
 

@@ -89,6 +89,7 @@ def main(argv=None) -> int:
     p.add_argument('--pacing', default='lockstep')
     p.add_argument('--rate', type=float, default=1.0)
     p.add_argument('--step-timeout', type=float, default=5.0)
+    p.add_argument('--startup-timeout', type=float, default=30.0)
     p.add_argument('--die-at-step', type=int, default=-1)
     p.add_argument('--paused', action='store_true')
     a = p.parse_args(argv)
@@ -111,7 +112,7 @@ def main(argv=None) -> int:
                 self.node = make_node('toy_sim', use_sim_time=False)
                 self.sim = ToyFormation(a.steps, controllers)
                 self.loop = SimulatorLoop(self.node, self.sim, pacing=a.pacing, rate=a.rate,
-                                          step_timeout=a.step_timeout, startup_timeout=30.0,
+                                          step_timeout=a.step_timeout, startup_timeout=a.startup_timeout,
                                           start_paused=a.paused)
 
             def run(self):

@@ -101,7 +101,8 @@ def _drain(sub: Subscription) -> None:
 
 def node_main(build: Callable[[], object], args: list[str] | None = None) -> int:
     """Process entry point: ``build()`` (called after rclpy.init) returns an object with
-    ``.node`` and ``.run() -> int``. Ctrl-C and SIGTERM end it cleanly (exit 130); a
+    ``.node`` and ``.run() -> int``. Ctrl-C and SIGTERM end it cleanly (exit 130, also when
+    the signal lands inside an rcl call, which then fails on the shut-down context); a
     LockstepError is logged as the node's error and exits 1; the node is always destroyed."""
     try:
         with rclpy.init(args=args):
@@ -112,6 +113,10 @@ def node_main(build: Callable[[], object], args: list[str] | None = None) -> int
                 runner.node.get_logger().error(str(err))
                 print(f'error: {err}', file=sys.stderr, flush=True)
                 return EXIT_FAILED
+            except _rclpy.RCLError:
+                if runner.node.context.ok():
+                    raise
+                return EXIT_INTERRUPTED   # a signal shut the context down mid-call (e.g. publish)
             finally:
                 runner.node.destroy_node()
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -111,6 +111,7 @@ class SimulatorLoop:
                 self.stats.steps += 1
         except LockstepError as err:
             self._publish_status(FAILED, self.sim.snapshot(), str(err))
+            self._status_pub.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # followers learn why and stop
             raise
         self._publish_status(FINISHED, snap)
         self.stats.t, self.stats.wall_s = snap.t, time.monotonic() - wall0
