@@ -1,10 +1,13 @@
-"""Shared fixtures. Long physics runs are cached per session: several tests read one run."""
+"""Shared fixtures. Long physics runs are cached per session (several tests read one run); tests
+that start real ROS processes use the fixtures of ros_helpers."""
 import functools
 
 import pytest
 
 from tether_sim.runner import run_formation
 from tether_sim.scenario import load_scenario
+
+from ros_helpers import ros_domain, ros_processes  # noqa: F401
 
 
 @functools.lru_cache(maxsize=None)
