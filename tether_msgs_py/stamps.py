@@ -8,21 +8,7 @@ from __future__ import annotations
 
 from builtin_interfaces.msg import Time
 
-NS_PER_S = 1_000_000_000
-
-
-def seconds_to_ns(t: float) -> int:
-    """Nearest integer nanosecond (exact inverse of ``ns_to_seconds`` for |ns| < 2**53)."""
-    return round(t * NS_PER_S)
-
-
-def ns_to_seconds(ns: int) -> float:
-    return ns / NS_PER_S  # int / int is correctly rounded in Python
-
-
-def step_time(step: int, control_dt: float) -> float:
-    """t_k for a fixed control interval, ns-quantized so that it survives the wire unchanged."""
-    return ns_to_seconds(step * seconds_to_ns(control_dt))
+from tether_sim.core.timebase import NS_PER_S, ns_to_seconds, seconds_to_ns, step_time  # noqa: F401
 
 
 def step_of(ns: int, control_dt: float) -> int:

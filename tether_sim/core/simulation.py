@@ -13,6 +13,7 @@ from .command_guard import CommandGuard
 from .formation import FormationDynamics
 from .integrators import rk4_step
 from .snapshot import Command, FormationSnapshot
+from .timebase import step_time
 from .topology import Topology
 
 
@@ -101,7 +102,7 @@ class FormationSimulation:
             y = rk4_step(f, self.t + i * h, y, h)
         self.y = y
         self.step += 1
-        self.t = self.step * self.setup.control_dt
+        self.t = step_time(self.step, self.setup.control_dt)
         snap = self.snapshot()
         health.check(self.t, y[0], snap.tether_length, snap.unstretched_length, self.body_names,
                      self.tether_names, self.setup.max_stretch_ratio, self._likely_cause)

@@ -21,6 +21,7 @@ from tether_sim.core.rigid.rigid_body import RigidBody
 from tether_sim.core.rigid.semi_rigid_body import SemiRigidBody
 from tether_sim.core.rigid.timeseries import RigidBodyRun
 from tether_sim.core.snapshot import Command, RigidBodySnapshot
+from tether_sim.core.timebase import step_time
 
 
 @dataclass(frozen=True)
@@ -117,7 +118,7 @@ class RigidBodySimulation:
         rhs = make_rhs(self.params, self.torque)
         _, xs = _integrate(rhs, self.params.integrator, self.t, self.x, self.control_dt, None)
         self.step += 1
-        self.t, self.x = self.step * self.control_dt, xs[-1]
+        self.t, self.x = step_time(self.step, self.control_dt), xs[-1]
         return self.snapshot()
 
 
