@@ -40,6 +40,7 @@ class ToyFormation:
         self.v = np.stack([-np.sin(angle), np.cos(angle), np.full(3, 0.1)], axis=1)
         self.m = np.array([10.0, 20.0, 30.0])
         self.rho_o = np.full(3, 170.0)
+        self.applied_thrust = np.zeros((3, 3))
 
     @property
     def done(self):
@@ -53,13 +54,16 @@ class ToyFormation:
                                  self.m.copy(), self.x.copy(), self.v.copy(), rho, rate,
                                  np.maximum(rho - self.rho_o, 0.0) * 5.0, rho < self.rho_o, self.rho_o.copy())
 
-    def advance(self, commands: dict):
-        force = -0.05 * self.x * self.m[:, None]
+    def apply(self, commands: dict):
+        self.applied_thrust = np.zeros((3, 3))
         for cmd in commands.values():
             if cmd.thrust is not None:
-                force = force + cmd.thrust
+                self.applied_thrust = self.applied_thrust + cmd.thrust
             if cmd.unstretched_length is not None:
                 self.rho_o = np.array(cmd.unstretched_length)
+
+    def advance(self):
+        force = -0.05 * self.x * self.m[:, None] + self.applied_thrust
         self.v = self.v + force / self.m[:, None] * self.control_dt
         self.x = self.x + self.v * self.control_dt
         self.k += 1
@@ -98,7 +102,8 @@ def main(argv=None) -> int:
     if a.role == 'inprocess':
         sim, law = ToyFormation(a.steps, controllers), ToyLaw()
         while not sim.done:
-            sim.advance({c: law.command(sim.snapshot()) for c in controllers})
+            sim.apply({c: law.command(sim.snapshot()) for c in controllers})
+            sim.advance()
         print('INPROCESS_RESULT', json.dumps(digest(sim.snapshot())), flush=True)
         return 0
 
@@ -111,7 +116,7 @@ def main(argv=None) -> int:
             def __init__(self):
                 self.node = make_node('toy_sim', use_sim_time=False)
                 self.sim = ToyFormation(a.steps, controllers)
-                self.loop = SimulatorLoop(self.node, self.sim, pacing=a.pacing, rate=a.rate,
+                self.loop = SimulatorLoop(self.node, self.sim, controllers, pacing=a.pacing, rate=a.rate,
                                           step_timeout=a.step_timeout, startup_timeout=a.startup_timeout,
                                           start_paused=a.paused)
 

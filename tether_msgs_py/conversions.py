@@ -234,10 +234,16 @@ def command_messages(command: Command, t: float, description: Description, outpu
             reels.position = np.asarray(command.unstretched_length, dtype=float)
         stamp_headers([reels], t, topics.FRAME_ECI)
     if TORQUE in outputs:
-        wrench = _slot(out, topics.RIGID_TORQUE_COMMAND, WrenchStamped)
-        _vector3(wrench.wrench.torque, (0.0, 0.0, 0.0) if command.torque is None else command.torque)
-        stamp_headers([wrench], t, topics.FRAME_RIGID_BODY)
+        torque_message(command.torque, t, _slot(out, topics.RIGID_TORQUE_COMMAND, WrenchStamped))
     return out
+
+
+def torque_message(torque, t: float, msg: WrenchStamped | None = None) -> WrenchStamped:
+    """Body-frame torque (N m; None = zero) stamped t, e.g. commanded or applied."""
+    msg = msg or WrenchStamped()
+    _vector3(msg.wrench.torque, (0.0, 0.0, 0.0) if torque is None else torque)
+    stamp_headers([msg], t, topics.FRAME_RIGID_BODY)
+    return msg
 
 
 def command_from_parts(description: Description, parts: Mapping) -> Command:

@@ -26,3 +26,15 @@ def metrics_from_message(msg: DiagnosticArray) -> dict[str, float]:
 def metric_messages(metrics: Mapping[str, float]) -> dict[str, Float64]:
     """{topic: Float64} per metric (no header: plotted against receipt or recorded sim time)."""
     return {topics.metric(k): Float64(data=float(v)) for k, v in metrics.items()}
+
+
+def flatten(metrics: Mapping, body_names=()) -> dict[str, float]:
+    """Scalars only: a per-body list becomes one entry per body (``name/sat1``), None becomes NaN."""
+    out = {}
+    for k, v in metrics.items():
+        if isinstance(v, (list, tuple)):
+            names = body_names if len(body_names) == len(v) else [str(i) for i in range(len(v))]
+            out.update({f'{k}/{n}': float(x) for n, x in zip(names, v)})
+        else:
+            out[k] = float('nan') if v is None else float(v)
+    return out

@@ -44,6 +44,7 @@ RIGID_EULER_313 = '/rigid_body/euler_313'                # geometry_msgs/Vector3
 RIGID_ANGULAR_MOMENTUM = '/rigid_body/angular_momentum'  # geometry_msgs/Vector3Stamped
 RIGID_ROTORS = '/rigid_body/rotors'                      # sensor_msgs/JointState
 RIGID_TORQUE_COMMAND = '/rigid_body/torque_command'      # geometry_msgs/WrenchStamped
+RIGID_TORQUE_APPLIED = '/rigid_body/torque_applied'      # geometry_msgs/WrenchStamped, held over the step
 
 # Monitor output.
 METRICS = '/monitor/metrics'  # diagnostic_msgs/DiagnosticArray, the whole vocabulary

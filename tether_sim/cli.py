@@ -46,6 +46,26 @@ def cmd_run(args) -> int:
     return 0
 
 
+def cmd_launch(args) -> int:
+    from .launch import launch
+    result = launch(args.scenario, args.set, record=args.record, realtime=args.realtime,
+                    step_timeout=args.step_timeout)
+    if result.summary is not None:
+        if args.json:
+            json.dump(result.summary | ({'recording': result.record_report} if result.record_report else {}),
+                      sys.stdout)
+            sys.stdout.write('\n')
+        else:
+            print_metrics(result.summary)
+            if result.record_report:
+                print(f"recorded to {result.record_report.get('output')}: "
+                      f"{sum(t['recorded'] for t in result.record_report['topics'].values())} messages")
+    if result.exit_code:
+        sys.stderr.write(f'error: launch failed ({", ".join(result.failed) or "no summary"}); '
+                         f'node logs in {result.log_dir}\n')
+    return result.exit_code
+
+
 def cmd_scenarios(args) -> int:
     if args.schema:
         from .scenario.docs import schema_markdown
@@ -94,6 +114,22 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument('--no-plots', action='store_true', help='skip the PNG figures')
     r.add_argument('--quiet', action='store_true', help='no progress line on stderr')
     r.set_defaults(func=cmd_run)
+
+    la = sub.add_parser('launch', help='run a scenario as ROS 2 nodes (simulator, controllers, monitor)',
+                        description='Start the simulator, the scenario\'s controllers and the monitor (and '
+                        'the recorder with --record) as separate processes on a ROS domain of their own '
+                        '(discovery limited to this machine), wait for the run to end, stop everything and '
+                        'print the monitor\'s summary. Ctrl-C stops every node cleanly.')
+    la.add_argument('scenario', help='preset name or YAML file')
+    la.add_argument('--set', action='append', default=[], metavar='KEY.PATH=VALUE',
+                    help='override a scenario field, as for `tether run`')
+    la.add_argument('--record', metavar='FILE.mcap', help='record every message of the run to this MCAP file')
+    la.add_argument('--realtime', type=float, metavar='RATE',
+                    help='pace on the wall clock at RATE x real time instead of lockstep')
+    la.add_argument('--step-timeout', type=float, default=5.0, metavar='S',
+                    help='lockstep: seconds to wait for a controller\'s command before failing (default 5)')
+    la.add_argument('--json', action='store_true', help='print the summary as one JSON object on stdout')
+    la.set_defaults(func=cmd_launch)
 
     s = sub.add_parser('scenarios', help='list the preset scenarios, one line each')
     s.add_argument('--schema', action='store_true', help='print the scenario schema as Markdown')

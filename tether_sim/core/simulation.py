@@ -58,6 +58,10 @@ class FormationSimulation:
         return self.step >= self.setup.n_steps
 
     @property
+    def control_dt(self) -> float:
+        return self.setup.control_dt
+
+    @property
     def body_names(self) -> tuple[str, ...]:
         return self.setup.topology.body_names
 

@@ -10,11 +10,15 @@ computed from).
 from __future__ import annotations
 
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.duration import Duration
 
 from tether_msgs_py import conversions as cv, qos, topics
 from tether_msgs_py.description import Description
 from tether_msgs_py.lockstep import Manifest
 from tether_sim.nodes.listener import SnapshotListener
+from tether_sim.nodes.published_counts import PublishedCounter
+
+FINAL_ACK_TIMEOUT = Duration(seconds=2.0)
 
 
 class ControllerLoop:
@@ -23,19 +27,23 @@ class ControllerLoop:
         self.listener = SnapshotListener(node, self._reply, self._announce)
         self.replies = 0
         self._pubs, self._out, self._ready = {}, None, None
+        self.counter = PublishedCounter(node)
 
     def run(self) -> int:
-        return self.listener.run()
+        code = self.listener.run()
+        self.counter.declare()
+        self.counter.publisher.wait_for_all_acked(FINAL_ACK_TIMEOUT)
+        return code
 
     def _announce(self, desc: Description) -> None:
         self._pubs = {t: self.node.create_publisher(m, t, qos.STREAM)
                       for t, m in cv.command_types(desc, self.outputs).items()}
         self._ready = self.node.create_publisher(DiagnosticArray, topics.LOCKSTEP_READY, qos.LATCHED)
-        self._ready.publish(Manifest(self.node.get_name(), tuple(self._pubs)).to_msg())
+        self.counter.publish(self._ready, Manifest(self.node.get_name(), tuple(self._pubs)).to_msg())
 
     def _reply(self, snap) -> None:
         command = self.law.command(snap)
         self._out = cv.command_messages(command, snap.t, self.listener.description, self.outputs, self._out)
         for topic, msg in self._out.items():
-            self._pubs[topic].publish(msg)
+            self.counter.publish(self._pubs[topic], msg)
         self.replies += 1

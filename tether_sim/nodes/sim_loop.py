@@ -1,9 +1,11 @@
 """Simulator side of the run: publish each step, gather commands, advance.
 
-Generic over the simulation object, so the core's ``Simulation`` plugs in as is:
-``.snapshot()`` (FormationSnapshot or RigidBodySnapshot), ``.advance(commands) -> snapshot``
-with ``commands: dict[controller name, Command]`` held over one control interval, ``.done``,
-``.control_dt`` (s), ``.controllers`` (node names to wait for), optionally ``.reset()``.
+Generic over the simulation object, so the core's simulations plug in as they are:
+``.snapshot()`` (FormationSnapshot or RigidBodySnapshot), ``.apply(commands)`` with
+``commands: dict[controller name, Command]`` and ``.advance() -> snapshot`` (one control
+interval, commands held), ``.done``, ``.control_dt`` (s), ``.reset()``; the node names to wait
+for are given to the loop. What was applied after limits (``.applied_thrust`` of a formation,
+``.torque`` of a rigid body) is published stamped with the step it starts from.
 
 Pacing ``lockstep`` waits for every controller's reply to step k before advancing
 (deterministic); ``realtime`` advances on the wall clock at ``rate`` x real time with the latest
@@ -15,6 +17,7 @@ import time
 from dataclasses import dataclass, field
 
 from diagnostic_msgs.msg import DiagnosticArray
+from geometry_msgs.msg import WrenchStamped
 from rclpy.duration import Duration
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
@@ -28,6 +31,7 @@ from tether_msgs_py.lockstep import (FAILED, FINISHED, PAUSED, RUNNING, Lockstep
                                      StepCollector, status_message)
 from tether_msgs_py.markers import formation_markers
 from tether_msgs_py.stamps import seconds_to_ns, to_stamp
+from tether_sim.nodes.published_counts import PublishedCounter
 from tether_sim.nodes.runtime import Waiter, subscribe_parts
 
 LOCKSTEP, REALTIME = 'lockstep', 'realtime'
@@ -50,28 +54,34 @@ class RunStats:
 
 
 class SimulatorLoop:
-    def __init__(self, node, sim, *, scenario: dict | None = None, pacing: str = LOCKSTEP,
+    def __init__(self, node, sim, controllers=(), *, scenario: dict | None = None, pacing: str = LOCKSTEP,
                  rate: float = 1.0, step_timeout: float = 5.0, startup_timeout: float = 30.0,
-                 markers_every: int = 0, start_paused: bool = False):
+                 markers_every: int = 0, start_paused: bool = False, followers: int = 0):
         if pacing not in (LOCKSTEP, REALTIME):
             raise ValueError(f'pacing must be {LOCKSTEP!r} or {REALTIME!r}, not {pacing!r}')
         self.node, self.sim, self.pacing, self.rate = node, sim, pacing, rate
         self.step_timeout, self.startup_timeout, self.markers_every = step_timeout, startup_timeout, markers_every
         snap = sim.snapshot()
         describe = Description.of_formation if isinstance(snap, FormationSnapshot) else Description.of_rigid_body
-        self.description = describe(snap, sim.control_dt, tuple(sim.controllers), scenario)
+        self.description = describe(snap, sim.control_dt, tuple(controllers), scenario)
         self.stats = RunStats()
         self.waiter = Waiter(node)
         self.paused, self._single_steps, self._reset_requested = start_paused, 0, False
+        self.followers = followers
 
         pub = node.create_publisher
+        self.counter = PublishedCounter(node)   # lets a recorder check it lost nothing
         self._state_pubs = {t: pub(m, t, qos.STREAM) for t, m in cv.state_types(self.description).items()}
         self._clock_pub = pub(Clock, topics.CLOCK, qos.CLOCK)
         self._status_pub = pub(DiagnosticArray, topics.STATUS, qos.LATCHED)
         self._description_pub = pub(String, topics.DESCRIPTION, qos.LATCHED)
         self._markers_pub = pub(MarkerArray, topics.MARKERS, qos.MARKERS) \
             if markers_every and isinstance(snap, FormationSnapshot) else None
-        self._state_out, self._clock = None, Clock()
+        self._state_out, self._clock, self._applied_out = None, Clock(), None
+        formation = isinstance(snap, FormationSnapshot)
+        applied = {topics.thrust_applied(b): WrenchStamped for b in self.description.body_names} \
+            if formation else {topics.RIGID_TORQUE_APPLIED: WrenchStamped}
+        self._applied_pubs = {t: pub(m, t, qos.STREAM) for t, m in applied.items()}
 
         self.manifests: dict[str, Manifest] = {}
         node.create_subscription(DiagnosticArray, topics.LOCKSTEP_READY, self._on_manifest, qos.LATCHED_READER)
@@ -87,10 +97,11 @@ class SimulatorLoop:
 
     def run(self) -> RunStats:
         """Run to ``sim.done``; raises LockstepError naming the controller and topic at fault."""
-        self._description_pub.publish(self.description.to_msg())
+        self.counter.publish(self._description_pub, self.description.to_msg())
         self._publish_status(PAUSED if self.paused else RUNNING, self.sim.snapshot())
         try:
             self._await_manifests()
+            self._await_subscribers()
             self.collector = StepCollector({c: self.manifests[c] for c in self.description.controllers})
             snap = self.sim.snapshot()
             wall0, t0 = time.monotonic(), snap.t
@@ -107,7 +118,9 @@ class SimulatorLoop:
                     snap = self._do_reset()
                     wall0, t0 = time.monotonic(), snap.t
                     continue
-                snap = self.sim.advance(self._decode(replies))
+                self.sim.apply(self._decode(replies))
+                self._publish_applied(snap)
+                snap = self.sim.advance()
                 self.stats.steps += 1
         except LockstepError as err:
             self._publish_status(FAILED, self.sim.snapshot(), str(err))
@@ -115,18 +128,30 @@ class SimulatorLoop:
             raise
         self._publish_status(FINISHED, snap)
         self.stats.t, self.stats.wall_s = snap.t, time.monotonic() - wall0
-        for p in (*self._state_pubs.values(), self._status_pub):
+        self.counter.declare()
+        for p in (*self._state_pubs.values(), *self._applied_pubs.values(), self._status_pub,
+                  self.counter.publisher):
             p.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # the last step reaches monitor and recorder before exit
         return self.stats
 
     def _publish_step(self, snap) -> None:
         self._state_out = cv.state_messages(snap, self._state_out)
         for topic, msg in self._state_out.items():
-            self._state_pubs[topic].publish(msg)
+            self.counter.publish(self._state_pubs[topic], msg)
         self._clock.clock = to_stamp(snap.t)
-        self._clock_pub.publish(self._clock)
+        self.counter.publish(self._clock_pub, self._clock)
         if self._markers_pub is not None and snap.step % self.markers_every == 0:
-            self._markers_pub.publish(formation_markers(snap))
+            self.counter.publish(self._markers_pub, formation_markers(snap))
+
+    def _publish_applied(self, snap) -> None:
+        if isinstance(snap, FormationSnapshot):
+            self._applied_out = cv.wrench_messages(self.sim.applied_thrust, snap.t, self.description,
+                                                   topics.thrust_applied, self._applied_out)
+        else:
+            previous = (self._applied_out or {}).get(topics.RIGID_TORQUE_APPLIED)
+            self._applied_out = {topics.RIGID_TORQUE_APPLIED: cv.torque_message(self.sim.torque, snap.t, previous)}
+        for topic, msg in self._applied_out.items():
+            self.counter.publish(self._applied_pubs[topic], msg)
 
     def _await_manifests(self) -> None:
         wanted = self.description.controllers
@@ -134,6 +159,19 @@ class SimulatorLoop:
             missing = [c for c in wanted if c not in self.manifests]
             raise LockstepError(f'lockstep: controller(s) {missing} never announced themselves on '
                                 f'{topics.LOCKSTEP_READY} within {self.startup_timeout} s')
+
+    def _await_subscribers(self) -> None:
+        """``followers`` (monitor, recorder) must hear step 0: transient-local history lives only
+        as long as this process, and a short run can end before a late subscriber has joined.
+        State topics also have every controller; applied topics only the followers."""
+        n = self.followers
+        want = {p: n + len(self.description.controllers) for p in self._state_pubs.values()}
+        want.update({p: n for p in self._applied_pubs.values()})
+        if n and not self.waiter.spin_until(lambda: all(p.get_subscription_count() >= k for p, k in want.items()),
+                                            self.startup_timeout):
+            short = sorted(f'{p.topic_name} ({p.get_subscription_count()}/{k})' for p, k in want.items()
+                           if p.get_subscription_count() < k)
+            raise LockstepError(f'lockstep: followers missing on {short} within {self.startup_timeout} s')
 
     def _await_replies(self, snap) -> dict:
         self.collector.expect(seconds_to_ns(snap.t))
@@ -210,7 +248,7 @@ class SimulatorLoop:
         return self.sim.snapshot()
 
     def _publish_status(self, state: str, snap, detail: str = '') -> None:
-        self._status_pub.publish(status_message(state, snap.t, snap.step, detail))
+        self.counter.publish(self._status_pub, status_message(state, snap.t, snap.step, detail))
 
     # ---- services (std_srvs/Trigger) -------------------------------------------------------
 

@@ -86,8 +86,11 @@ class RigidBodySimulation:
         self.params = params
         self.control_dt = control_dt
         self.n_steps = n_steps
+        self.reset()
+
+    def reset(self) -> None:
         self.t = 0.0
-        self.x = np.asarray(params.x0, dtype=float).copy()
+        self.x = np.asarray(self.params.x0, dtype=float).copy()
         self.step = 0
         self.torque = np.zeros(3)
 

@@ -1,0 +1,1 @@
+"""ROS 2 controller nodes: one per control scheme, each a thin wrapper around its pure law."""

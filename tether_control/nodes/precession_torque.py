@@ -1,0 +1,12 @@
+"""Precession torque on the rigid body (section 6.3) as a lockstep controller node."""
+import sys
+
+from tether_control.nodes.controller import run_controller
+
+
+def main(args=None) -> int:
+    return run_controller('precession_torque', args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,62 @@
+"""Simulator node: integrates a scenario with the core and serves its state on sim time.
+
+Publishes /clock and the state topics every control step (docs/interfaces.md), applies the
+controllers' commands as a zero-order hold over the next interval, and stops at the end of the
+scenario with a summary (exit 0). Parameters: ``scenario``, ``overrides`` (see scenario_param),
+``pacing`` (lockstep | realtime), ``rate`` (realtime factor), ``step_timeout`` and
+``startup_timeout`` (s, lockstep), ``markers_every`` (steps, 0 = off), ``start_paused``,
+``followers`` (how many non-controller nodes, monitor and recorder, must be listening before
+step 0 goes out).
+"""
+import json
+import sys
+
+from tether_sim.core.command_guard import CommandGuard
+from tether_sim.core.rigid import build_from_config
+from tether_sim.core.simulation import FormationSimulation
+from tether_sim.nodes.runtime import EXIT_OK, make_node, node_main
+from tether_sim.nodes.scenario_param import controller_names, declare_scenario
+from tether_sim.nodes.sim_loop import LOCKSTEP, SimulatorLoop
+from tether_sim.scenario.build import build_formation
+
+NODE_NAME = 'simulator'
+
+
+def build_simulation(scenario, guard: CommandGuard):
+    if scenario['model'] == 'formation':
+        return FormationSimulation(build_formation(scenario), guard)
+    return build_from_config(scenario.data)
+
+
+class Simulator:
+    def __init__(self):
+        self.node = make_node(NODE_NAME, use_sim_time=False)
+        self.scenario = declare_scenario(self.node)
+        p = self.node.declare_parameter
+        log = self.node.get_logger()
+        self.guard = CommandGuard(report=lambda kind, text: log.warning(f'{text} [{kind}; counting further ones]'))
+        self.sim = build_simulation(self.scenario, self.guard)
+        self.loop = SimulatorLoop(
+            self.node, self.sim, controller_names(self.scenario),
+            scenario=self.scenario.data | {'name': self.scenario.name},
+            pacing=p('pacing', LOCKSTEP).value, rate=p('rate', 1.0).value,
+            step_timeout=p('step_timeout', 5.0).value, startup_timeout=p('startup_timeout', 30.0).value,
+            markers_every=p('markers_every', 10).value, start_paused=p('start_paused', False).value,
+            followers=p('followers', 0).value)
+
+    def run(self) -> int:
+        self.node.get_logger().info(f'scenario {self.scenario.name}: waiting for controllers '
+                                    f'{list(self.loop.description.controllers)}')
+        stats = self.loop.run()
+        summary = {'scenario': self.scenario.name, **stats.as_dict(),
+                   'rejected_commands': dict(self.guard.counts)}
+        print('SIMULATOR_SUMMARY ' + json.dumps(summary), flush=True)
+        return EXIT_OK
+
+
+def main(args=None) -> int:
+    return node_main(Simulator, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
