@@ -45,6 +45,7 @@ class FormationDynamics:
         self._force_to_accel = -incidence.T[None] / self.masses[:, :, None]
         self.stiffness = np.atleast_2d(np.asarray(stiffness, float))
         self.damping = np.atleast_2d(np.asarray(damping, float))
+        self.law, self.j2_form = law, j2   # kept so a batch can be stacked from single setups
         self._tension = law.tension_function()
         self.mu = mu
         if j2 is not None and j2 not in J2_FORMS:

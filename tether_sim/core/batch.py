@@ -1,0 +1,112 @@
+"""Many uncontrolled scenarios of one topology advanced together along the batch axis.
+
+The batch axis of :class:`FormationDynamics` (eqs 5.45-5.59) carries one scenario per row. Each
+row goes through the same RK4 arithmetic as a :class:`FormationSimulation` of that scenario
+alone, so a batch reproduces single runs. Sweeps need only a few numbers per run, so tether
+lengths (eq 5.50) are reduced to running statistics as the run goes, not stored.
+"""
+from typing import Sequence
+
+import numpy as np
+
+from .formation import FormationDynamics
+from .integrators import rk4_step
+from .simulation import FormationSetup
+
+
+def batch_key(setup: FormationSetup) -> tuple:
+    """What scenarios must share to run in one batch: topology, models, gravity and time grid."""
+    d = setup.dynamics
+    return (d.masses.shape[1], tuple(map(tuple, d.pairs)), d.law, d.j2_form, d.mu,
+            setup.dt, setup.control_dt, setup.n_steps)
+
+
+class LengthStatistics:
+    """Running statistics of every tether's length rho_ij (eq 5.50), arrays (B, T).
+
+    Samples are taken once per control interval. Those before ``startup_steps`` count only
+    toward ``ever_slack``; ``mean``, ``minimum``, ``maximum`` and ``slack_fraction`` describe
+    the run after start-up.
+    """
+
+    def __init__(self, batch: int, n_tethers: int, startup_steps: int):
+        self.startup_steps = startup_steps
+        self.samples = 0
+        self.total = np.zeros((batch, n_tethers))
+        self.minimum = np.full((batch, n_tethers), np.inf)
+        self.maximum = np.full((batch, n_tethers), -np.inf)
+        self.slack_samples = np.zeros((batch, n_tethers), int)
+        self.ever_slack = np.zeros(batch, bool)
+
+    def update(self, step: int, length: np.ndarray, rho_o: np.ndarray) -> None:
+        slack = length < rho_o
+        self.ever_slack |= slack.any(axis=1)
+        if step < self.startup_steps:
+            return
+        self.samples += 1
+        self.total += length
+        np.minimum(self.minimum, length, out=self.minimum)
+        np.maximum(self.maximum, length, out=self.maximum)
+        self.slack_samples += slack
+
+    @property
+    def mean(self) -> np.ndarray:
+        return self.total / self.samples
+
+    @property
+    def slack_fraction(self) -> np.ndarray:
+        """Share of after-start-up samples in which each tether was slack, (B, T)."""
+        return self.slack_samples / self.samples
+
+    def max_relative_deviation(self) -> np.ndarray:
+        """max over tethers and samples of |rho - mean(rho)| / mean(rho), per scenario (B,).
+
+        The extremes of |rho - mean| are at the running minimum or maximum, so the mean need
+        not be known while the run goes.
+        """
+        mean = self.mean
+        return (np.maximum(self.maximum - mean, mean - self.minimum) / mean).max(axis=1)
+
+
+class BatchSimulation:
+    """B uncontrolled runs of scenarios with one :func:`batch_key`, advanced in lockstep."""
+
+    def __init__(self, setups: Sequence[FormationSetup]):
+        keys = {batch_key(s) for s in setups}
+        if len(keys) != 1:
+            raise ValueError(f'{len(keys)} kinds of scenario in one batch; batch only scenarios '
+                             'with the same topology, tether models, gravity, dt and duration')
+        first = setups[0]
+        d = first.dynamics
+        self.dynamics = FormationDynamics(
+            np.concatenate([s.dynamics.masses for s in setups]), d.pairs, d.law,
+            np.concatenate([s.dynamics.stiffness for s in setups]),
+            np.concatenate([s.dynamics.damping for s in setups]), j2=d.j2_form, mu=d.mu)
+        self.y = np.stack([s.initial_state for s in setups])
+        self.rho_o = np.stack([s.unstretched_length for s in setups])
+        self.dt, self.control_dt, self.n_steps = first.dt, first.control_dt, first.n_steps
+        self.substeps = int(round(first.control_dt / first.dt))
+
+    @property
+    def size(self) -> int:
+        return self.y.shape[0]
+
+    def lengths(self) -> np.ndarray:
+        return self.dynamics.tethers(self.y, self.rho_o).length
+
+    def run(self, startup_s: float) -> LengthStatistics:
+        """Integrate every scenario to the end; tether-length statistics after ``startup_s``."""
+        stats = LengthStatistics(self.size, self.rho_o.shape[1],
+                                 int(np.ceil(startup_s / self.control_dt - 1e-9)))
+        rho_o = self.rho_o
+        f = lambda t, y: self.dynamics.derivative(y, rho_o)  # noqa: E731
+        h = self.dt
+        y = self.y
+        stats.update(0, self.lengths(), rho_o)
+        for step in range(self.n_steps):
+            t = step * self.control_dt
+            for i in range(self.substeps):
+                y = rk4_step(f, t + i * h, y, h)
+            self.y = y
+            stats.update(step + 1, self.lengths(), rho_o)
+        return stats
