@@ -60,6 +60,11 @@ def cmd_demo(args) -> int:
     return cmd_run(args)
 
 
+def cmd_sweep(args) -> int:
+    from .sweep.command import run_command
+    return run_command(args)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog='tether', description=(
         'Tethered satellite formation testbed (after K. A. Vogel, AFIT). Runs scenarios in-process '
@@ -83,6 +88,19 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser('scenarios', help='list the preset scenarios, one line each')
     s.add_argument('--schema', action='store_true', help='print the scenario schema as Markdown')
     s.set_defaults(func=cmd_scenarios)
+
+    w = sub.add_parser('sweep', help='run a parameter sweep in batches; print the steady-spin SR boundaries',
+                       description='Run every case of a sweep spec (docs/sweeps.md) in batches across local '
+                       'cores; write results.jsonl (resumable), results.csv, boundaries.json and the spin-rate '
+                       'plots to --out; print the steady-spin boundaries at each cone angle.')
+    w.add_argument('spec', help='shipped sweep name (config/sweeps/) or path to a YAML spec')
+    w.add_argument('--workers', type=int, help='local worker processes (default: all cores)')
+    w.add_argument('--out', help='output directory (default runs/sweeps/SPEC); rerunning into it skips '
+                   'finished cases')
+    w.add_argument('--json', action='store_true', help='print {"boundaries": [...]} on stdout, nothing else')
+    w.add_argument('--no-plots', action='store_true', help='skip the PNG figures')
+    w.add_argument('--quiet', action='store_true', help='no progress on stderr')
+    w.set_defaults(func=cmd_sweep)
 
     d = sub.add_parser('demo', help=f'run the demo scenario ({DEMO_SCENARIO}) and say where its plots are')
     d.add_argument('--out', help='output directory (default runs/demo)')

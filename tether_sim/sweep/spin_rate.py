@@ -1,0 +1,35 @@
+"""Reference curves of the spin-rate plot (figs 5.79, 5.82, 5.84).
+
+- the conical Likins-Pringle curve SR = 4 cos(beta) (A - C) / C (eq A.15), i.e. SR = -2 cos(beta)
+  for the planar rings of chapter V, where C = 2A (eq 5.89);
+- its infinitesimal rigid-body stability (appendix A.2): unstable if c < 0, b^2 - c < 0 or b < 0
+  (eq A.19) for the biquadratic of eq A.18; for C/A = 2 stable below 46.434 deg and above
+  133.566 deg;
+- the Kumar range (Kumar and Yasaka, section 2.1.3): steady spin at beta = 0 only for SR
+  below -2.58 or above 0.58.
+
+`lp_curve` is the single place the stability verdict comes from, so that the rigid-body
+module's ``tether_sim.analysis.lp_stability.is_stable`` can replace the test here.
+"""
+import numpy as np
+
+from ..core.initial_conditions import lp_spin_rate
+
+KUMAR_RANGE = (-2.58, 0.58)
+RING_INERTIA_RATIO = 2.0   # C/A of any planar ring of point masses (eqs 5.43-5.44)
+
+
+def lp_stable(cone_angle_rad, inertia_ratio: float = RING_INERTIA_RATIO) -> np.ndarray:
+    """True where the L-P equilibrium is infinitesimally stable: none of eq A.19 i-iii holds."""
+    k = inertia_ratio
+    u = np.cos(cone_angle_rad) ** 2
+    b = (7.0 + 3.0 * k * (3.0 * (k - 1.0) * u - 2.0)) / 2.0
+    c = 3.0 * (1.0 - k) * (4.0 - 3.0 * k) * (1.0 - u)
+    return (c >= 0.0) & (b * b - c >= 0.0) & (b >= 0.0)
+
+
+def lp_curve(cone_angles_deg, inertia_ratio: float = RING_INERTIA_RATIO) -> tuple[np.ndarray, np.ndarray]:
+    """(SR, stable_mask) of the L-P equilibria at the given cone angles (eqs 5.89, A.15, A.19)."""
+    theta = np.radians(np.asarray(cone_angles_deg, float))
+    sr = lp_spin_rate(1.0, theta, inertia_ratio, 1.0)   # nu_dot = 1, C = C/A, A = 1
+    return sr, lp_stable(theta, inertia_ratio)
