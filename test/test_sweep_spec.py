@@ -17,7 +17,7 @@ def _problems(spec: dict) -> str:
 def test_shipped_specs_load_and_sr_range_is_at_least_36_by_40():
     for name in ('kumar_range', 'sr_range', 'quick'):
         load_spec(name)
-    grid = load_spec('sr_range').grid_overrides()
+    grid = load_spec('sr_range').case_overrides()
     assert len({g[CONE_FIELD] for g in grid}) >= 36
     assert len({g[SR_FIELD] for g in grid}) >= 40
     kumar = load_spec('kumar_range').first_case().scenario['initial_conditions']
@@ -27,9 +27,9 @@ def test_shipped_specs_load_and_sr_range_is_at_least_36_by_40():
 def test_grid_ranges_include_stop_and_read_as_written():
     spec = load_spec(BASE | {'grid': {SR_FIELD: {'start': -1.0, 'stop': 1.0, 'step': 0.1},
                                       CONE_FIELD: [0.0, 40.0]}})
-    srs = sorted({g[SR_FIELD] for g in spec.grid_overrides()})
+    srs = sorted({g[SR_FIELD] for g in spec.case_overrides()})
     assert len(srs) == 21 and srs[0] == -1.0 and srs[-1] == 1.0 and 0.3 in srs
-    assert len(spec.grid_overrides()) == 42
+    assert len(spec.case_overrides()) == 42
 
 
 @pytest.mark.parametrize('spec, expected', [

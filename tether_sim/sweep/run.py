@@ -73,7 +73,9 @@ def run_cases(cases: list[Case], spec: SweepSpec, store: ResultStore, backend: B
         sys.stderr.write(f'{label}: {len(cases)} cases, {len(cases) - len(todo)} already done\n')
     if not todo:
         return
-    size = min(spec.data['chunk_size'], math.ceil(len(todo) / backend.workers))
+    # Equal chunks, a whole number per worker, none above chunk_size: no worker idles at the end.
+    rounds = math.ceil(len(todo) / (backend.workers * spec.data['chunk_size']))
+    size = math.ceil(len(todo) / (backend.workers * rounds))
     parts = [todo[i:i + size] for i in range(0, len(todo), size)]
     chunks = [Chunk(spec.criterion.startup_s, [(c.key, c.scenario) for c in p]) for p in parts]
     by_key = {c.key: c for c in todo}

@@ -75,7 +75,7 @@ class SweepSpec:
             paths += [p for p in c if p not in paths]
         return paths
 
-    def grid_overrides(self) -> list[dict]:
+    def case_overrides(self) -> list[dict]:
         grid = {p: _values(v) for p, v in self.data['grid'].items()}
         rows = [dict(zip(grid, combo)) for combo in itertools.product(*grid.values())] if grid else []
         return rows + [dict(c) for c in self.data['cases']]
@@ -97,10 +97,10 @@ class SweepSpec:
         return Case(dict(overrides), stage, scenario, case_key(scenario, self.criterion))
 
     def cases(self) -> list[Case]:
-        return [self.case(o) for o in self.grid_overrides()]
+        return [self.case(o) for o in self.case_overrides()]
 
     def first_case(self) -> Case:
-        return self.case(self.grid_overrides()[0])
+        return self.case(self.case_overrides()[0])
 
 
 def case_key(scenario: Scenario, criterion: SteadySpinCriterion) -> str:
