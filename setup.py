@@ -30,6 +30,14 @@ setup(
     entry_points={
         'console_scripts': [
             'tether = tether_sim.cli:main',
+            'simulator = tether_sim.nodes.simulator:main',
+            'monitor = tether_sim.nodes.monitor:main',
+            'recorder = tether_sim.nodes.recorder:main',
+            'replay = tether_sim.replay:main',
+            'thruster_half_spring = tether_control.nodes.thruster_half_spring:main',
+            'programmed_reels = tether_control.nodes.programmed_reels:main',
+            'constant_tension = tether_control.nodes.constant_tension:main',
+            'precession_torque = tether_control.nodes.precession_torque:main',
         ],
     },
 )

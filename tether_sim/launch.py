@@ -66,10 +66,16 @@ class Node:
 @dataclass
 class LaunchResult:
     exit_code: int
-    summary: dict | None
-    failed: dict            # node name -> exit code, for nodes that did not end cleanly
+    summary: dict | None       # the monitor's: the JSON object of `tether run --json`
+    simulator: dict | None     # the simulator's: steps, sim time, wall time, stale/held replies, overruns
+    failed: dict               # node name -> exit code, for nodes that did not end cleanly
     record_report: dict | None
     log_dir: Path
+
+    @property
+    def series_path(self) -> Path:
+        """The series the monitor rebuilt from the wire (series.npz format)."""
+        return self.log_dir / 'series.npz'
 
 
 class Launch:
@@ -130,7 +136,8 @@ class Launch:
             rec = self._start('recorder', *recorder_arguments(self.record, self.scenario.data)[1:])
             if not self._wait_for_line(rec, 'recording every topic', 30.0):
                 return self._finish(EXIT_NODE_FAILED, {'recorder': rec.proc.poll()})
-        self._start('monitor', '-p', f'summary_path:={self.work / "summary.json"}')
+        self._start('monitor', '-p', f'summary_path:={self.work / "summary.json"}',
+                    '-p', f'series_path:={self.work / "series.npz"}')
         for entry in self.scenario['control']['controllers']:
             self._start(entry['law'])
         followers = 1 + bool(self.record)   # the monitor, and the recorder
@@ -184,7 +191,14 @@ class Launch:
         if summary is None and code == 0:
             code = EXIT_NODE_FAILED
             self._say('the monitor wrote no summary')
-        return LaunchResult(code, summary, failed, record_report, self.work)
+        return LaunchResult(code, summary, self._simulator_summary(), failed, record_report, self.work)
+
+    def _simulator_summary(self) -> dict | None:
+        sim = self.nodes.get('simulator')
+        for line in (sim.output().splitlines() if sim else []):
+            if line.startswith('SIMULATOR_SUMMARY '):
+                return json.loads(line.split(' ', 1)[1])
+        return None
 
     def _stop_all(self) -> None:
         """SIGINT to every node still running (recorder last), then SIGTERM, then SIGKILL."""

@@ -30,7 +30,7 @@ def build_simulation(scenario, guard: CommandGuard):
 
 class Simulator:
     def __init__(self):
-        self.node = make_node(NODE_NAME, use_sim_time=False)
+        self.node = make_node(NODE_NAME, use_sim_time=True)   # follows the /clock it publishes
         self.scenario = declare_scenario(self.node)
         p = self.node.declare_parameter
         log = self.node.get_logger()

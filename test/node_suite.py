@@ -1,0 +1,36 @@
+"""Helpers for the node-suite tests: launch a scenario on the session's isolated domain, and
+start single nodes by hand as a user would."""
+import os
+import sys
+
+import numpy as np
+
+from ros_helpers import session_domain_id
+from tether_sim.launch import Launch
+from tether_sim.outputs import load_series
+from tether_sim.scenario import load_scenario
+
+
+def launch(name: str, *overrides: str, **kwargs):
+    os.environ['TETHER_DOMAIN_ID'] = str(session_domain_id())
+    return Launch(load_scenario(name, list(overrides)), quiet=True, **kwargs).run()
+
+
+def node_argv(module: str, scenario: str, *overrides: str, params=()) -> list[str]:
+    argv = [sys.executable, '-m', module, '--ros-args', '-p', f'scenario:={scenario}']
+    if overrides:
+        argv += ['-p', 'overrides:=[' + ', '.join(f"'{o}'" for o in overrides) + ']']
+    for p in params:
+        argv += ['-p', p]
+    return argv
+
+
+def wire_series(result):
+    series, _ = load_series(result.series_path)
+    return series
+
+
+def assert_same_series(a, b):
+    for field in ('t', 'position', 'velocity', 'tether_length', 'tether_rate', 'tether_tension',
+                  'tether_slack', 'unstretched_length', 'thrust'):
+        assert np.array_equal(getattr(a, field), getattr(b, field)), field

@@ -1,0 +1,77 @@
+"""The node suite over real DDS between real processes (issue 4), on the session's own domain."""
+import json
+import signal
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from node_suite import assert_same_series, launch, node_argv, wire_series
+from tether_sim.runner import run
+from tether_sim.scenario import load_scenario
+
+
+def test_lockstep_run_equals_in_process_run():
+    overrides = ('duration=60',)
+    nodes = launch('half_spring_lp40', *overrides)
+    assert nodes.exit_code == 0, nodes.failed
+    local = run(load_scenario('half_spring_lp40', list(overrides)))
+    assert_same_series(wire_series(nodes), local.series)
+    assert nodes.summary['metrics'] == json.loads(json.dumps(local.metrics))
+    assert nodes.summary['steps'] == 600 and local.metrics['thruster_firings'] > 0
+
+
+def test_hand_started_controller_drives_the_run_and_killing_it_stops_the_simulator(ros_processes):
+    sim = ros_processes.start('simulator', *node_argv('tether_sim.nodes.simulator', 'half_spring_lp40',
+                                                      params=['step_timeout:=2.0']))
+    sim.wait_for_line('waiting for controllers')
+    ctl = ros_processes.start('controller', *node_argv('tether_control.nodes.thruster_half_spring',
+                                                       'half_spring_lp40'))
+    time.sleep(3.0)                       # the run is under way, driven by this process
+    assert sim.alive() and ctl.alive()
+    ctl.signal(signal.SIGKILL)
+    assert sim.wait(timeout=30) == 1
+    sim.wait_for_line(r"no command from controller 'thruster_half_spring' on /formation/sat\d/thrust_command")
+
+
+def test_realtime_pacing_keeps_sim_time_with_wall_time():
+    result = launch('half_spring_lp40', 'duration=60', realtime=1.0)
+    assert result.exit_code == 0, result.failed
+    sim = result.simulator
+    assert sim['t'] == 60.0
+    assert abs(sim['wall_s'] - sim['t']) <= 0.01 * sim['t']
+
+
+def test_realtime_reports_overruns_when_a_controller_is_too_slow(ros_processes):
+    sim = ros_processes.start('simulator', *node_argv('tether_sim.nodes.simulator', 'half_spring_lp40',
+                                                      'duration=5', params=['pacing:=realtime', 'rate:=1.0']))
+    sim.wait_for_line('waiting for controllers')
+    ros_processes.start('slow', sys.executable, 'test/slow_controller.py', '--ros-args', '-p',
+                        'scenario:=half_spring_lp40', '-p', "overrides:=['duration=5']", '-p', 'delay_s:=0.25')
+    assert sim.wait(timeout=60) == 0
+    summary = json.loads(sim.wait_for_line(r'SIMULATOR_SUMMARY (.*)').group(1))
+    assert summary['held']['thruster_half_spring'] > 0
+    assert summary['overruns'] + summary['held']['thruster_half_spring'] > 10
+
+
+def test_every_node_runs_on_sim_time(ros_processes):
+    from rclpy.parameter import Parameter  # noqa: F401  (rclpy is only needed by this test)
+    names = ['simulator', 'thruster_half_spring', 'monitor']
+    modules = ['tether_sim.nodes.simulator', 'tether_control.nodes.thruster_half_spring',
+               'tether_sim.nodes.monitor']
+    for n, m in zip(names, modules):
+        ros_processes.start(n, *node_argv(m, 'half_spring_lp40', 'duration=600'))
+    probe = ros_processes.start('probe', sys.executable, 'test/param_probe.py', *names)
+    values = json.loads(probe.wait_for_line(r'USE_SIM_TIME (.*)', timeout=60).group(1))
+    assert values == {n: True for n in names}
+
+
+@pytest.mark.parametrize('signum', [signal.SIGINT, signal.SIGTERM])
+def test_launch_stops_every_node_on_signal(ros_processes, signum):
+    proc = ros_processes.start('launch', sys.executable, '-m', 'tether_sim.cli', 'launch', 'half_spring_lp40')
+    proc.wait_for_line('launch: started')
+    time.sleep(2.0)
+    proc.proc.send_signal(signum)      # the launcher only, as a terminal's Ctrl-C would be
+    assert proc.wait(timeout=60) == 130
+    proc.wait_for_line('interrupted: stopping every node')
