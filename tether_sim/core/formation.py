@@ -67,12 +67,17 @@ class FormationDynamics:
             a += self._j2(r, self.mu)
         return a
 
-    def derivative(self, y: np.ndarray, rho_o: np.ndarray, thrust: np.ndarray | None = None) -> np.ndarray:
-        """dy/dt for the batch; thrust (B, N, 3) in N, held over the call."""
+    def derivative(self, y: np.ndarray, rho_o: np.ndarray, thrust: np.ndarray | None = None,
+                   kinematics: TetherKinematics | None = None) -> np.ndarray:
+        """dy/dt for the batch; thrust (B, N, 3) in N, held over the call.
+
+        ``kinematics``: this y's tethers(y, rho_o), when the caller has already computed them
+        (stage-evaluated control laws read them first).
+        """
         r, v = y[:, 0], y[:, 1]
         a = self.gravity(r)
         if self.has_tethers:
-            k = self.tethers(y, rho_o)
+            k = kinematics if kinematics is not None else self.tethers(y, rho_o)
             a += self._force_to_accel @ (k.vector * (k.tension / k.length)[..., None])
         if thrust is not None:
             a += thrust / self.masses[:, :, None]

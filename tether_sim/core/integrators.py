@@ -5,6 +5,10 @@ import numpy as np
 
 Derivative = Callable[[float, np.ndarray], np.ndarray]
 
+# The weights rk4_step gives its four derivative calls, in call order: a force held for each
+# call delivers the impulse h * sum(w_s F_s) over the step.
+RK4_WEIGHTS = (1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0)
+
 
 def rk4_step(f: Derivative, t: float, y: np.ndarray, h: float) -> np.ndarray:
     """One classical fourth-order Runge-Kutta step of size h."""

@@ -4,12 +4,13 @@ This is the single step function behind every way of running: the offline runner
 a loop with in-process control laws; the simulator node calls it once per lockstep step with
 commands received over ROS; the batch integrator of the sweep tool shares its dynamics.
 """
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
 
 from .formation import FormationDynamics
-from .integrators import rk4_step
+from .integrators import RK4_WEIGHTS, rk4_step
 from .snapshot import Command, FormationSnapshot
 from .topology import Topology
 
@@ -61,14 +62,36 @@ class FormationSimulation:
         return self.setup.topology.tether_names
 
     def snapshot(self) -> FormationSnapshot:
-        k = self.dynamics.tethers(self.y, self.rho_o)
+        return self._snapshot_at(self.t, self.y.copy(), self.rho_o.copy())
+
+    def _snapshot_at(self, t: float, y: np.ndarray, rho_o: np.ndarray, k=None) -> FormationSnapshot:
+        """The snapshot of state y (1, 2, N, 3) with reels rho_o (1, T); arrays are views of y."""
+        k = self.dynamics.tethers(y, rho_o) if k is None else k
         top = self.setup.topology
         return FormationSnapshot(
-            step=self.step, t=self.t, body_names=top.body_names, tether_names=top.tether_names,
+            step=self.step, t=t, body_names=top.body_names, tether_names=top.tether_names,
             tether_pairs=top.pairs, masses=self.setup.masses,
-            position=self.y[0, 0].copy(), velocity=self.y[0, 1].copy(),
+            position=y[0, 0], velocity=y[0, 1],
             tether_length=k.length[0], tether_rate=k.rate[0], tether_tension=k.tension[0],
-            tether_slack=k.length[0] < self.rho_o[0], unstretched_length=self.rho_o[0].copy())
+            tether_slack=k.length[0] < rho_o[0], unstretched_length=rho_o[0])
+
+    def _combine(self, commands) -> tuple[np.ndarray, np.ndarray | None]:
+        """Per-body thrust (N, 3) of all commands, clamped to the actuator limit, and the reel
+        set-points (T,) of the last command that gives any (never below zero), else None."""
+        n = self.setup.masses.size
+        thrust = np.zeros((n, 3))
+        lengths = None
+        for c in _as_list(commands):
+            if c.thrust is not None:
+                thrust += np.asarray(c.thrust, float).reshape(n, 3)
+            if c.unstretched_length is not None:
+                lengths = np.maximum(np.asarray(c.unstretched_length, float), 0.0)
+        limit = self.setup.thrust_limit_n
+        mag2 = np.vecdot(thrust, thrust)
+        over = mag2 > limit * limit
+        if over.any():
+            thrust[over] *= (limit / np.sqrt(mag2[over]))[:, None]
+        return thrust, lengths
 
     def apply(self, commands) -> None:
         """Take the commands for the coming intervals (one Command, a list, a dict, or None).
@@ -76,31 +99,59 @@ class FormationSimulation:
         Thrusts of all commands add up per body and each body's total is clamped to the
         actuator limit; reel set-points are adopted (never below zero).
         """
-        n = self.setup.masses.size
-        thrust = np.zeros((n, 3))
-        for c in _as_list(commands):
-            if c.thrust is not None:
-                thrust += np.asarray(c.thrust, float).reshape(n, 3)
-            if c.unstretched_length is not None:
-                self.rho_o[0] = np.maximum(np.asarray(c.unstretched_length, float), 0.0)
-        mag = np.linalg.norm(thrust, axis=1)
-        over = mag > self.setup.thrust_limit_n
-        thrust[over] *= (self.setup.thrust_limit_n / mag[over])[:, None]
-        self.applied_thrust = thrust
+        self.applied_thrust, lengths = self._combine(commands)
+        if lengths is not None:
+            self.rho_o[0] = lengths
 
-    def advance(self) -> FormationSnapshot:
-        """Integrate one control interval holding the applied commands (zero-order hold)."""
-        thrust = self.applied_thrust[None] if self.applied_thrust.any() else None
-        rho_o = self.rho_o
-        f = lambda t, y: self.dynamics.derivative(y, rho_o, thrust)  # noqa: E731
+    def advance(self, stage_laws=None, reels_per_stage: bool = False, on_stage=None) -> FormationSnapshot:
+        """Integrate one control interval.
+
+        By default the applied commands are held over the interval (zero-order hold), as a
+        controller in a separate node must see it. With ``stage_laws`` those laws are evaluated
+        at every RK4 stage instead, on the stage's own state, as listing F.3 did inside its
+        equations of motion (in-process only): each stage's thrust acts for that stage, and
+        ``applied_thrust`` becomes the interval's RK4-weighted mean thrust (what it delivered).
+        Their reel set-points are adopted at every stage only with ``reels_per_stage`` (the
+        listing's variable-length tethers); otherwise the set-points applied before hold.
+        ``on_stage(snapshot, thrust)`` is called at every stage, e.g. for the listing's counts.
+        """
         h = self.setup.dt
+        if stage_laws is None:
+            thrust = self.applied_thrust[None] if self.applied_thrust.any() else None
+            rho_o = self.rho_o
+            f = lambda t, y: self.dynamics.derivative(y, rho_o, thrust)  # noqa: E731
+        else:
+            f, mean_thrust = self._stage_derivative(stage_laws, reels_per_stage, on_stage)
         y = self.y
         for i in range(self.substeps):
             y = rk4_step(f, self.t + i * h, y, h)
+        if stage_laws is not None:
+            self.applied_thrust = mean_thrust
         self.y = y
         self.step += 1
         self.t = self.step * self.setup.control_dt
         return self.snapshot()
+
+    def _stage_derivative(self, laws, reels_per_stage: bool, on_stage):
+        """f(t, y) that asks the laws for commands at each call, and the array it averages
+        their thrust into (RK4 weights, over all substeps of the interval)."""
+        weights = itertools.cycle(RK4_WEIGHTS)
+        mean_thrust = np.zeros_like(self.applied_thrust)
+        per_substep = 1.0 / self.substeps
+
+        def f(t, y):
+            k = self.dynamics.tethers(y, self.rho_o)
+            snap = self._snapshot_at(t, y, self.rho_o, k)
+            thrust, lengths = self._combine([law.command(snap) for law in laws])
+            if on_stage is not None:
+                on_stage(snap, thrust)
+            dy = self.dynamics.derivative(y, self.rho_o, thrust[None] if thrust.any() else None, k)
+            if reels_per_stage and lengths is not None:
+                self.rho_o[0] = lengths   # after this stage's forces, as the listing updated rho_o
+            mean_thrust[...] += (next(weights) * per_substep) * thrust
+            return dy
+
+        return f, mean_thrust
 
 
 def _as_list(commands) -> list[Command]:
