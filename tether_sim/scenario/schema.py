@@ -101,15 +101,18 @@ FIDELITY = {
     'reel_increment': Field('str', None, 'per_step, or per_stage as the listing did',
                             choices=('per_step', 'per_stage')),
     'j2_form': Field('str', None, 'textbook, or seed_eq_6_5 as printed', choices=('textbook', 'seed_eq_6_5')),
+    'thruster_force': Field('str', None, "configured (the controller's thrust_n), or seed_stiffness_scaled "
+                            '(listing F.3 fires K_s Q_t: thrust_n scaled by K_s / 20 N/m, the stiffness '
+                            'chapter VI states F_t at)', choices=('configured', 'seed_stiffness_scaled')),
 }
 
 FIDELITY_PRESETS = {
     'physical': {'damper_law': 'equation', 'control_evaluation': 'sampled',
                  'delta_v_accounting': 'applied_impulse', 'reel_increment': 'per_step',
-                 'j2_form': 'textbook'},
+                 'j2_form': 'textbook', 'thruster_force': 'configured'},
     'seed': {'damper_law': 'seed_code', 'control_evaluation': 'integrator_stages',
              'delta_v_accounting': 'seed_stage_count', 'reel_increment': 'per_stage',
-             'j2_form': 'seed_eq_6_5'},
+             'j2_form': 'seed_eq_6_5', 'thruster_force': 'seed_stiffness_scaled'},
 }
 
 CONTROL = {
