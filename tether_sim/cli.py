@@ -60,6 +60,21 @@ def cmd_demo(args) -> int:
     return cmd_run(args)
 
 
+def cmd_reproduce(args) -> int:
+    from .reproduce.cases import reproduce
+    from .reproduce.report import DOC_PATH, as_json, as_text, validation_markdown
+    try:
+        rows = reproduce(args.only, jobs=args.jobs)
+    except KeyError as e:
+        sys.stderr.write(f'error: {e.args[0]}\n')
+        return 2
+    sys.stdout.write(as_json(rows) + '\n' if args.json else as_text(rows))
+    if not args.only and DOC_PATH.parent.is_dir():   # a partial table must not replace the report
+        DOC_PATH.write_text(validation_markdown(rows))
+        sys.stderr.write(f'wrote {DOC_PATH}\n')
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog='tether', description=(
         'Tethered satellite formation testbed (after K. A. Vogel, AFIT). Runs scenarios in-process '
@@ -83,6 +98,17 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser('scenarios', help='list the preset scenarios, one line each')
     s.add_argument('--schema', action='store_true', help='print the scenario schema as Markdown')
     s.set_defaults(func=cmd_scenarios)
+
+    v = sub.add_parser('reproduce', help="the dissertation's published numbers beside seed and physical runs",
+                       description='Run every published case with the seed fidelity (as the MATLAB code '
+                       'of appendix F did it) and the default physical fidelity; print one table (case, '
+                       'quantity, published, seed, physical, relative difference, why they differ) and '
+                       'write docs/validation.md from it (full runs only).')
+    v.add_argument('--json', action='store_true', help='print {"rows": [...]} on stdout instead of the table')
+    v.add_argument('--only', action='append', metavar='CASE', help='run only this case (repeatable); '
+                   'docs/validation.md is then left alone')
+    v.add_argument('--jobs', type=int, default=1, help='worker processes for the runs (default 1)')
+    v.set_defaults(func=cmd_reproduce)
 
     d = sub.add_parser('demo', help=f'run the demo scenario ({DEMO_SCENARIO}) and say where its plots are')
     d.add_argument('--out', help='output directory (default runs/demo)')
