@@ -8,9 +8,9 @@ import numpy as np
 from ..core.constants import DU, KM, mean_motion
 from ..fidelity import PUBLISHED_THRUST_STIFFNESS_N_PER_M
 from ..scenario import load_scenario
-from ..scenario.build import build_formation
+from ..scenario.build import build_formation, orbit_radius
 from . import runs
-from .orbit_periods import lp_energy_difference, lp_period_difference, period_from_state
+from .orbit_periods import lp_energy_difference, lp_period_difference, orbital_energy, period_from_state
 from .precession_torque import delta_v_per_step, gravity_gradient_torque, required_torque, ring_inertia
 from .report import Row, at_most, derived, holds, within
 from .runs import RunSpec
@@ -51,10 +51,10 @@ def free_flight_rows() -> list[Row]:
     y = setup.initial_state
     periods = period_from_state(y[0], y[1])
     numeric = float(periods[1] - periods[0])
-    x = sc['orbit']['radius_du'] * DU
+    x = orbit_radius(sc['orbit'])
     rho, beta = setup.unstretched_length[0], setup.cone_angle
     analytic = lp_period_difference(x, rho, beta)
-    energy = 0.5 * np.vecdot(y[1], y[1]) - setup.dynamics.mu / np.linalg.norm(y[0], axis=1)
+    energy = orbital_energy(y[0], y[1])
     v_c = math.sqrt(setup.dynamics.mu / x)
     truncated = (f"the text's '9/1000 of a second' is rounded down: its own drifts, (48 + 25) m per "
                  f'orbit at V = {v_c:.0f} m/s, imply {(48.0 + 25.0) / v_c * 1e3:.2f} ms')
@@ -78,7 +78,7 @@ def full_springs_rows() -> list[Row]:
     why = ('rho(0) is rho_ss (eq 5.42); the seed damper (listing F.3) is (rho / 1 km)^2 = 100 times '
            'eq 5.49 at 10 km, which damps the breathing the physical run keeps')
     return [
-        at_most(case, 'largest |rho - rho_ss| of any spring', 'm', 0.10, seed['max_deviation_from_initial_m'],
+        at_most(case, 'largest abs(rho - rho_ss) of any spring', 'm', 0.10, seed['max_deviation_from_initial_m'],
                 phys['max_deviation_from_initial_m'], why),
         within(case, 'radial breathing (max difference after the midpoint)', 'm', 0.06,
                seed['metrics']['radial_breathing_m'], phys['metrics']['radial_breathing_m'], TOL, why),
@@ -213,7 +213,7 @@ def constant_tension_rows() -> list[Row]:
 # ---- section 6.3: precession torque (tables 6.3, 6.5, 6.6) ----------------------------------
 
 DISK_MASS_KG = 600.0
-DISK_RADIUS_M = 10.0 * KM / math.sqrt(3.0)      # the formation radius of section 6.3.4
+DISK_RADIUS_M = 10.0 * KM / math.sqrt(3.0)      # section 6.3.4: the ring of 10 km tethers, 5.774 km
 STEP_S = 10.0
 SPAN_S = 10_000.0
 

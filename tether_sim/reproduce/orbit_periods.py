@@ -4,10 +4,14 @@ import numpy as np
 from ..core.constants import MU_EARTH
 
 
+def orbital_energy(r: np.ndarray, v: np.ndarray, mu: float = MU_EARTH) -> np.ndarray:
+    """E = V^2 / 2 - mu / R per unit mass, for positions and velocities (..., 3) (eq D.11)."""
+    return 0.5 * np.vecdot(v, v) - mu / np.linalg.norm(r, axis=-1)
+
+
 def period_from_state(r: np.ndarray, v: np.ndarray, mu: float = MU_EARTH) -> np.ndarray:
-    """P = 2 pi mu (-2 E)^(-3/2) from each body's position and velocity (..., 3) (eq D.10)."""
-    energy = 0.5 * np.vecdot(v, v) - mu / np.linalg.norm(r, axis=-1)
-    return 2.0 * np.pi * mu * (-2.0 * energy) ** -1.5
+    """P = 2 pi mu (-2 E)^(-3/2) from each body's position and velocity (eq D.10)."""
+    return 2.0 * np.pi * mu * (-2.0 * orbital_energy(r, v, mu)) ** -1.5
 
 
 def lp_energy_difference(orbit_radius_m: float, rho_m: float, cone_angle: float, mu: float = MU_EARTH) -> float:
