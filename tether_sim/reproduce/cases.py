@@ -19,9 +19,9 @@ from .spin_rate import spin_ratio_conserved_momentum, spin_ratio_eq_6_19
 TOL = 0.03
 TORQUE_TOL = 0.001
 YEAR_S = 365 * 86400.0
-# A 0.64 m higher orbit: a perturbation far below anything the dissertation states, to show how
-# much a chaotic case's number moves on its own.
-NUDGE = ('orbit.radius_du=1.1000001',)
+# Orbits 0.64 m higher and lower: perturbations far below anything the dissertation states, to
+# show how much a chaotic case's number moves on its own.
+NUDGES = (('orbit.radius_du=1.1000001',), ('orbit.radius_du=1.0999999',))
 
 
 @dataclass(frozen=True)
@@ -97,11 +97,14 @@ def _thrust_note(preset: str, seed: dict, phys: dict) -> str:
             f'{_dt(preset):g} s interval with the eq 5.49 damper: {phys["pair_firings"]:,} pair-intervals fired')
 
 
-def _sensitivity(preset: str, published: float) -> str:
-    nudged = runs.result(RunSpec(preset, 'seed', NUDGE))['metrics']['delta_v_total_m_s']
-    return (f"this case's firing pattern is sensitive to the initial state: the seed run 1e-7 DU "
-            f'(0.64 m) higher gives {nudged:.4g} m/s ({(nudged - published) / published:+.1%}), so the '
-            f'print cannot be matched more closely than that')
+def _nudged(preset: str) -> tuple[RunSpec, ...]:
+    return tuple(RunSpec(preset, 'seed', n) for n in NUDGES)
+
+
+def _sensitivity(preset: str) -> str:
+    up, down = (runs.result(s)['metrics']['delta_v_total_m_s'] for s in _nudged(preset))
+    return (f"the case's firing pattern is chaotic: the same seed run 1e-7 DU (0.64 m) higher and "
+            f'lower give {up:.4g} and {down:.4g} m/s, so a match closer than that spread would be luck')
 
 
 def _delta_v_row(case: str, preset: str, published: float, why_not: str = '', more: str = '') -> Row:
@@ -122,12 +125,12 @@ def half_spring_baseline_rows() -> list[Row]:
 
 def half_spring_case1_rows() -> list[Row]:
     p = 'half_spring_case1_lp40'
-    return [_delta_v_row('table_6_1_case_1', p, 221.0, _sensitivity(p, 221.0))]
+    return [_delta_v_row('table_6_1_case_1', p, 221.0, _sensitivity(p))]
 
 
 def half_spring_case2_rows() -> list[Row]:
     p = 'half_spring_case2_lp40'
-    return [_delta_v_row('table_6_1_case_2', p, 4454.0, _sensitivity(p, 4454.0))]
+    return [_delta_v_row('table_6_1_case_2', p, 4454.0, _sensitivity(p))]
 
 
 def half_spring_case3_rows() -> list[Row]:
@@ -289,9 +292,9 @@ CASES = {c.name: c for c in [
     Case('free_flight', _both('free_flight_lp40'), free_flight_rows),
     Case('full_springs', _both('full_springs_lp40'), full_springs_rows),
     Case('half_spring_baseline', _both('half_spring_baseline_lp40'), half_spring_baseline_rows),
-    Case('table_6_1_case_1', _both('half_spring_case1_lp40') + (RunSpec('half_spring_case1_lp40', 'seed', NUDGE),),
+    Case('table_6_1_case_1', _both('half_spring_case1_lp40') + _nudged('half_spring_case1_lp40'),
          half_spring_case1_rows),
-    Case('table_6_1_case_2', _both('half_spring_case2_lp40') + (RunSpec('half_spring_case2_lp40', 'seed', NUDGE),),
+    Case('table_6_1_case_2', _both('half_spring_case2_lp40') + _nudged('half_spring_case2_lp40'),
          half_spring_case2_rows),
     Case('table_6_1_case_3', _both('half_spring_case3_lp40') + (RunSpec('half_spring_baseline_lp40', 'seed'),),
          half_spring_case3_rows),
