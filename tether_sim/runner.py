@@ -18,6 +18,7 @@ from .core.health import RunDiverged
 from .core.rigid import RigidBodyRun, build_from_config, run_from_config
 from .core.series import FormationSeries
 from .core.simulation import FormationSetup, FormationSimulation
+from .fidelity import Fidelity, SeedStageCount, build_fidelity_laws
 from .scenario import Scenario
 from .scenario.build import build_formation
 
@@ -66,8 +67,13 @@ def _warn(kind: str, text: str) -> None:
 
 def run_formation(scenario: Scenario, progress: bool = False) -> RunResult:
     setup = build_formation(scenario)
+    fid = Fidelity.of(scenario)
     sim = FormationSimulation(setup, CommandGuard(report=_warn))
-    laws = build_laws(scenario)
+    laws = build_fidelity_laws(scenario, fid)
+    stage_laws = laws if fid.stage_evaluated else None
+    # Reels set per stage must not also move at the sampled instant.
+    sampled = not (fid.stage_evaluated and fid.reels_per_stage)
+    seed = SeedStageCount(laws, setup.dt) if fid.delta_v_accounting == 'seed_stage_count' else None
     snap = sim.snapshot()
     series = FormationSeries.for_snapshot(snap, capacity=setup.n_steps + 1)
     bar = Progress(setup.n_steps, scenario.name, progress)
@@ -75,10 +81,13 @@ def run_formation(scenario: Scenario, progress: bool = False) -> RunResult:
     diverged = None
     try:
         while not sim.done:
-            commands = [law.command(snap) for law in laws]
-            sim.apply(commands)
+            if sampled:
+                sim.apply([law.command(snap) for law in laws])
+            row = series.size
             series.append(snap, sim.applied_thrust)
-            snap = sim.advance()
+            snap = sim.advance(stage_laws, fid.reels_per_stage, seed)
+            if stage_laws is not None:
+                series.set_thrust(row, sim.applied_thrust)
             bar.update(sim.step)
         series.append(snap)
     except RunDiverged as e:
@@ -86,6 +95,8 @@ def run_formation(scenario: Scenario, progress: bool = False) -> RunResult:
     bar.finish()
     wall = time.perf_counter() - t0
     m = formation_metrics.compute(series, setup.cone_angle, setup.nu_dot, setup.control_dt)
+    if seed is not None:
+        m['delta_v_total_m_s'], m['thruster_firings'] = seed.delta_v, seed.num_firings
     return RunResult(scenario, setup, series, m, wall, diverged, dict(sim.guard.counts))
 
 
