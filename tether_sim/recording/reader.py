@@ -88,6 +88,7 @@ class RecordingReader:
         self.schemas: dict[int, Schema] = {}
         self.channels: dict[int, Channel] = {}
         self._decoders = DecoderFactory()
+        self._by_topic: dict[str, Any] = {}   # topic -> decode function
         try:
             self.header = self._open()
         except BaseException:
@@ -226,17 +227,21 @@ class RecordingReader:
 
     def decoded(self, topics: Iterable[str] | None = None) -> Iterator[tuple[RecordedMessage, Any]]:
         """Messages with their content decoded by mcap-ros2-support (no ROS installation)."""
-        by_topic = {}
         for message in self.messages(topics):
-            decode = by_topic.get(message.topic)
-            if decode is None:
-                decode = by_topic[message.topic] = self._decoder(message.topic)
-            try:
-                yield message, decode(message.data)
-            except Exception as exc:
-                raise self._error(RecordingError, f'cannot decode a {message.type_name} message '
-                                  f'on {message.topic} at log time {message.log_time_ns}: '
-                                  f'{type(exc).__name__}: {exc}') from exc
+            yield message, self.decode(message)
+
+    def decode(self, message: RecordedMessage) -> Any:
+        """One message's content, decoded by mcap-ros2-support (for a reader that decodes only
+        a few topics and reads the rest raw)."""
+        decode = self._by_topic.get(message.topic)
+        if decode is None:
+            decode = self._by_topic[message.topic] = self._decoder(message.topic)
+        try:
+            return decode(message.data)
+        except Exception as exc:
+            raise self._error(RecordingError, f'cannot decode a {message.type_name} message '
+                              f'on {message.topic} at log time {message.log_time_ns}: '
+                              f'{type(exc).__name__}: {exc}') from exc
 
     def _decoder(self, topic: str):
         channel = next(c for c in self.channels.values() if c.topic == topic)
