@@ -17,11 +17,15 @@ RIGID_FIELDS = ('t', 'states', 'euler_313', 'omega_body', 'omega_inertial', 'H_b
                 'kinetic_energy_J', 'modified_energy_J', 'rotor_rates')
 
 
+def run_summary(scenario, series, metrics: dict) -> dict:
+    """The fields every run summary has, in-process, live or read from a recording."""
+    return {'scenario': scenario.name, 'model': scenario['model'],
+            'duration_s': float(series.t[-1]), 'steps': len(series.t) - 1, 'metrics': metrics}
+
+
 def summary(result: RunResult) -> dict:
     """The run summary: the JSON object of `tether run --json` and of the monitor node."""
-    out = {'scenario': result.scenario.name, 'model': result.scenario['model'],
-           'duration_s': float(result.series.t[-1]), 'steps': result.steps,
-           'metrics': result.metrics}
+    out = run_summary(result.scenario, result.series, result.metrics)
     if result.rejected_commands:
         out['rejected_commands'] = result.rejected_commands
     if result.diverged is not None:

@@ -22,6 +22,6 @@ def free_flight_lengths(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
 def reel_profile(scenario: Scenario, entry: dict) -> tuple[np.ndarray, np.ndarray]:
     if entry['profile'] == 'free_flight':
         return free_flight_lengths(scenario)
-    from .recording.series import series_from_mcap
+    from .analysis.recording_series import series_from_mcap
     series = series_from_mcap(entry['recording'])
     return series.t, series.tether_length

@@ -89,6 +89,12 @@ def run_formation(scenario: Scenario, progress: bool = False) -> RunResult:
     return RunResult(scenario, setup, series, m, wall, diverged, dict(sim.guard.counts))
 
 
+def delta_v_ledgers(scenario: Scenario) -> list[DeltaVLedger]:
+    """One ledger per precession-torque law: the rigid-body delta-V (eq 6.16) of its torques."""
+    return [DeltaVLedger(e['disk_radius_m'], e['disk_mass_kg'])
+            for e in scenario['control']['controllers'] if e['law'] == 'precession_torque']
+
+
 def run_rigid(scenario: Scenario, progress: bool = False) -> RunResult:
     """Rigid/semi-rigid body: one adaptive run, or the control loop when laws are named."""
     t0 = time.perf_counter()
@@ -97,9 +103,7 @@ def run_rigid(scenario: Scenario, progress: bool = False) -> RunResult:
         run, metrics = run_from_config(scenario.data)
         return RunResult(scenario, None, run, metrics, time.perf_counter() - t0)
     sim = build_from_config(scenario.data)
-    entries = scenario['control']['controllers']
-    ledgers = [DeltaVLedger(e['disk_radius_m'], e['disk_mass_kg']) for e in entries
-               if e['law'] == 'precession_torque']
+    ledgers = delta_v_ledgers(scenario)
     ts, xs = [sim.t], [sim.x]
     snap = sim.snapshot()
     bar = Progress(sim.n_steps, scenario.name, progress)

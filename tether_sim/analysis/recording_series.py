@@ -1,0 +1,189 @@
+"""Rebuild a run's time series from its MCAP recording alone (no ROS graph, no rclpy).
+
+The file holds what the simulator published: the latched description (names, pairs, masses,
+control interval, resolved scenario), each step's state messages, all stamped t_k, and per
+body the thrust applied over [t_k, t_k+1), also stamped t_k. State parts go through the same
+``SnapshotAssembler`` the monitor uses, and rows are appended to a ``FormationSeries`` the
+way the runner appends them, so ``metrics.compute`` sees the same arrays as in-process and live.
+
+Messages are read raw and decoded with ``tether_msgs_py.parts`` (a few us each); only the
+description is decoded with mcap-ros2-support. File order is per-topic publication order, but
+the recorder may take state messages before the latched description, so those wait for it.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+from geometry_msgs.msg import WrenchStamped
+
+from tether_msgs_py import parts, topics
+from tether_msgs_py.assembler import SnapshotAssembler
+from tether_msgs_py.conversions import state_types
+from tether_msgs_py.description import FORMATION, Description
+from tether_msgs_py.stamps import seconds_to_ns
+from tether_sim.core.series import FormationSeries
+from tether_sim.recording.metadata import METADATA_NAME, scenario_from_metadata
+from tether_sim.recording.reader import RecordedMessage, RecordingError, RecordingReader
+from tether_sim.scenario import Scenario, load_scenario
+
+
+class NotARunRecordingError(RecordingError):
+    """A ros2 MCAP file, but without a run of the testbed in it (no description, no steps)."""
+
+
+@dataclass(frozen=True)
+class RecordingStatus:
+    """How much of the run the file held; ``complete`` is False for a cut-short file."""
+
+    complete: bool
+    cut_short: str | None    # where and how the file ends early
+    messages: int            # messages read, all topics
+    chunks: int
+    steps: int               # complete steps rebuilt (rows of the series)
+    steps_dropped: int       # stamps with some state message missing (never in a whole file)
+    thrust_missing: int      # formation rows before the last without thrust_applied: taken as 0
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class RigidStates:
+    """What ``RigidBodyRun.from_states`` takes, plus the torque command held from each row."""
+
+    t: np.ndarray        # (S,) s
+    states: np.ndarray   # (S, 6) or (S, 9): euler_313, omega_body[, rotor rates]
+    torque: np.ndarray   # (S, 3) N m, body axes; zero where no command was recorded
+
+
+@dataclass(frozen=True)
+class RecordedRun:
+    path: str
+    description: Description
+    scenario: Scenario
+    status: RecordingStatus
+    series: FormationSeries | None = None   # formation runs
+    rigid: RigidStates | None = None        # rigid-body runs
+
+
+class _Collector:
+    """Turns raw messages, in file order, into rows keyed by stamp."""
+
+    def __init__(self, reader: RecordingReader):
+        self.reader = reader
+        self.description: Description | None = None
+        self.waiting: list[RecordedMessage] = []   # read before the description
+        self.snapshots = []
+        self.wrenches: dict[int, dict[int, tuple]] = {}  # stamp ns -> {body index: force}
+        self.torques: dict[int, tuple] = {}              # stamp ns -> torque command
+
+    def add(self, message: RecordedMessage) -> None:
+        if message.topic == topics.DESCRIPTION:
+            if self.description is None:   # one run per file; a later one is not ours
+                self._start(Description.from_msg(self.reader.decode(message)))
+        elif self.description is None:
+            self.waiting.append(message)
+        else:
+            self._take(message)
+
+    def _start(self, description: Description) -> None:
+        self.description = description
+        self.assembler = SnapshotAssembler(description)
+        self.types = state_types(description)
+        self.thrust_topics = {topics.thrust_applied(b): i for i, b in enumerate(description.body_names)}
+        for message in self.waiting:
+            self._take(message)
+        self.waiting = []
+
+    def _take(self, message: RecordedMessage) -> None:
+        topic = message.topic
+        if topic in self.types:
+            snap = self.assembler.add(topic, parts.decode(self.types[topic], message.data))
+            if snap is not None:
+                self.snapshots.append(snap)
+        elif topic in self.thrust_topics:
+            part = parts.decode(WrenchStamped, message.data)
+            self.wrenches.setdefault(part.ns, {})[self.thrust_topics[topic]] = part.force
+        elif topic == topics.RIGID_TORQUE_COMMAND:
+            part = parts.decode(WrenchStamped, message.data)
+            self.torques[part.ns] = part.torque
+
+
+def _stamps(snapshots) -> list[int]:
+    # t_k is ns-quantized, so this is the stamp every message of step k carries.
+    return [seconds_to_ns(s.t) for s in snapshots]
+
+
+def _formation_series(c: _Collector) -> tuple[FormationSeries, int]:
+    """Rows as the runner appends them: snapshot k with the thrust applied from it on."""
+    n = len(c.description.body_names)
+    series = FormationSeries.for_snapshot(c.snapshots[0], capacity=len(c.snapshots))
+    missing = 0
+    for row, (snap, ns) in enumerate(zip(c.snapshots, _stamps(c.snapshots))):
+        forces = c.wrenches.get(ns, {})
+        thrust = np.zeros((n, 3))
+        for i, force in forces.items():
+            thrust[i] = force
+        missing += len(forces) < n and row < len(c.snapshots) - 1
+        series.append(snap, thrust)
+    return series, missing
+
+
+def _rigid_states(c: _Collector) -> RigidStates:
+    snaps = c.snapshots
+    states = np.array([np.concatenate([s.euler_313, s.omega_body, s.rotor_rates]) for s in snaps])
+    torque = np.array([c.torques.get(ns, (0.0, 0.0, 0.0)) for ns in _stamps(snaps)], dtype=float)
+    return RigidStates(np.array([s.t for s in snaps]), states, torque)
+
+
+def _scenario(path: str, description: Description, metadata: dict) -> Scenario:
+    """The resolved scenario the simulator announced (else the recorder's metadata record)."""
+    data = dict(description.scenario or scenario_from_metadata(metadata.get(METADATA_NAME, {})))
+    if not data:
+        raise NotARunRecordingError(f'{path}: no scenario in the description or metadata')
+    data.setdefault('name', Path(path).stem)
+    return load_scenario(data)
+
+
+def read_recording(path: str | os.PathLike) -> RecordedRun:
+    """The run in ``path``, as far as the file goes (``status.complete`` says whether whole).
+
+    Raises ``RecordingError`` subclasses (foreign, other profile, damaged, no run in it) and
+    ``ScenarioError`` if the recorded scenario no longer validates.
+    """
+    path = os.fspath(path)
+    with RecordingReader(path) as reader:
+        collector = _Collector(reader)
+        for message in reader.messages():
+            collector.add(message)
+        read, metadata = reader.status, reader.metadata
+    description = collector.description
+    if description is None:
+        raise NotARunRecordingError(
+            f'{path}: no {topics.DESCRIPTION} message: not a recording of a testbed run'
+            + (f' (the file was cut short: {read.cut_short})' if read.cut_short else ''))
+    if not collector.snapshots:
+        raise NotARunRecordingError(f'{path}: holds no complete step of the run'
+                                    + (f' (cut short: {read.cut_short})' if read.cut_short else ''))
+    series = rigid = None
+    missing = 0
+    if description.kind == FORMATION:
+        series, missing = _formation_series(collector)
+    else:
+        rigid = _rigid_states(collector)
+    status = RecordingStatus(read.complete, read.cut_short, read.messages, read.chunks,
+                             len(collector.snapshots), collector.assembler.dropped, missing)
+    return RecordedRun(path, description, _scenario(path, description, metadata), status,
+                       series, rigid)
+
+
+def series_from_mcap(path: str | os.PathLike) -> FormationSeries:
+    """The formation series of a recording (``.t``, ``.tether_length``, ...), e.g. for a
+    programmed-reel profile; a rigid-body recording has none."""
+    run = read_recording(path)
+    if run.series is None:
+        raise NotARunRecordingError(f'{run.path}: a {run.description.kind} run has no tethers')
+    return run.series
