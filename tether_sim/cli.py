@@ -69,6 +69,47 @@ def cmd_lp_stability(args) -> int:
     return 0
 
 
+EXIT_BAD_FILE = 2   # analyze/report: missing, foreign or damaged file, or no run in it
+EXIT_PARTIAL = 4    # analyze/report: the file was cut short; the result covers what it holds
+
+
+def _recorded(args, write) -> int:
+    """Read and analyse a recording, hand it to ``write``, say what is partial or missing."""
+    from .analysis.recorded_run import analyze
+    from .analysis.recording_series import read_recording
+    from .recording.reader import RecordingError
+    try:
+        analysis = analyze(read_recording(args.file))
+    except (RecordingError, OSError) as e:
+        sys.stderr.write(f'error: {e}\n')
+        return EXIT_BAD_FILE
+    write(analysis)
+    for note in analysis.notes():
+        sys.stderr.write(f'warning: {note}\n')
+    return EXIT_PARTIAL if analysis.partial else 0
+
+
+def cmd_analyze(args) -> int:
+    def write(analysis):
+        s = analysis.summary()
+        if args.json:
+            json.dump(s, sys.stdout)
+            sys.stdout.write('\n')
+        else:
+            print_metrics(s)
+    return _recorded(args, write)
+
+
+def cmd_report(args) -> int:
+    from .report.html import write_report
+    return _recorded(args, lambda analysis: print(f'report in {write_report(analysis, args.out)}'))
+
+
+def cmd_replay(args) -> int:
+    from .replay import run_command
+    return run_command(args)
+
+
 def cmd_demo(args) -> int:
     args.scenario, args.set, args.json = DEMO_SCENARIO, [], False
     args.out, args.no_plots, args.quiet = args.out or 'runs/demo', False, False
@@ -105,6 +146,27 @@ def build_parser() -> argparse.ArgumentParser:
     lp.add_argument('--ratio', type=float, required=True, metavar='K', help='C/A, e.g. 2 for a flat ring')
     lp.add_argument('--json', action='store_true', help='print the report as JSON')
     lp.set_defaults(func=cmd_lp_stability)
+
+    a = sub.add_parser('analyze', help='metrics of a recorded run (MCAP), from the file alone',
+                       description='Rebuild the time series from an MCAP recording and print the same '
+                       'metrics as `tether run`. Exit 0; 4 if the file was cut short (partial result); '
+                       '2 if it is missing, foreign, damaged or holds no run.')
+    a.add_argument('file', help='MCAP recording of a run')
+    a.add_argument('--json', action='store_true', help='print the summary (plus a "recording" block) '
+                   'as one JSON object on stdout')
+    a.set_defaults(func=cmd_analyze)
+
+    rp = sub.add_parser('report', help='one self-contained HTML page of a recorded run',
+                        description='Scenario, metrics and the standard figures of an MCAP recording '
+                        'as one HTML file with embedded images. Exit codes as `tether analyze`.')
+    rp.add_argument('file', help='MCAP recording of a run')
+    rp.add_argument('-o', '--out', required=True, metavar='REPORT.html', help='HTML file to write')
+    rp.set_defaults(func=cmd_report)
+
+    from .replay_args import add_arguments
+    add_arguments(sub.add_parser('replay', help='republish a recording on sim time with /clock (ROS)',
+                                 description='Republish an MCAP recording on its topics, paced on '
+                                 'sim time with /clock. Exit 1 for a bad file.')).set_defaults(func=cmd_replay)
 
     d = sub.add_parser('demo', help=f'run the demo scenario ({DEMO_SCENARIO}) and say where its plots are')
     d.add_argument('--out', help='output directory (default runs/demo)')

@@ -25,6 +25,7 @@ from rosgraph_msgs.msg import Clock
 
 from tether_sim.recording import msg_definitions, qos_yaml
 from tether_sim.recording.reader import ReadStatus, RecordingError, RecordingReader
+from tether_sim.replay_args import add_arguments
 
 CLOCK_TOPIC = '/clock'
 _ACK_TIMEOUT = Duration(seconds=10)
@@ -126,15 +127,15 @@ def replay(path: str, rate: float = 1.0, topics: list[str] | None = None, *,
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog='tether replay', description=__doc__.split('\n')[0])
-    parser.add_argument('file')
-    parser.add_argument('--rate', type=float, default=1.0)
-    parser.add_argument('--topics', nargs='+')
-    parser.add_argument('--wait-for-subscribers', action='store_true')
-    options = parser.parse_args(argv)
+    return run_command(add_arguments(parser).parse_args(argv))
+
+
+def run_command(options) -> int:
+    """`tether replay` with parsed options (see replay_args)."""
     try:
         result = replay(options.file, options.rate, options.topics,
                         wait_for_subscribers=options.wait_for_subscribers)
-    except (RecordingError, ValueError) as exc:
+    except (RecordingError, OSError, ValueError) as exc:   # OSError: missing, unreadable
         print(f'replay: {exc}', file=sys.stderr)
         return 1
     for topic, n in sorted(result.published.items()):

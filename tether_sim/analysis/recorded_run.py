@@ -32,6 +32,20 @@ class RecordedAnalysis:
     def partial(self) -> bool:
         return not self.run.status.complete
 
+    def notes(self) -> list[str]:
+        """What a reader of the result must know: partial file, lost steps, missing thrust."""
+        status, t = self.run.status, float(self.series.t[-1])
+        out = []
+        if not status.complete:
+            out.append(f'partial result: the file was cut short ({status.cut_short}); '
+                       f'the run up to t = {t:g} s ({status.states - 1} steps) was recovered')
+        if status.states_dropped:
+            out.append(f'{status.states_dropped} states lack some state message and are left out')
+        if status.thrust_missing:
+            out.append(f'{status.thrust_missing} steps have no thrust_applied message; '
+                       'their thrust counts as zero in delta-V and firings')
+        return out
+
     def summary(self) -> dict:
         """`tether run --json`'s shape, plus how much of the run the file held."""
         return run_summary(self.run.scenario, self.series, self.metrics) | {

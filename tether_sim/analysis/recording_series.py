@@ -42,8 +42,8 @@ class RecordingStatus:
     cut_short: str | None    # where and how the file ends early
     messages: int            # messages read, all topics
     chunks: int
-    steps: int               # complete steps rebuilt (rows of the series)
-    steps_dropped: int       # stamps with some state message missing (never in a whole file)
+    states: int              # complete states rebuilt (rows of the series; steps + 1)
+    states_dropped: int      # stamps with some state message missing (never in a whole file)
     thrust_missing: int      # formation rows before the last without thrust_applied: taken as 0
 
     def as_dict(self) -> dict:

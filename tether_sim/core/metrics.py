@@ -51,6 +51,11 @@ def _drift_per_orbit(t: np.ndarray, y: np.ndarray, n: float) -> np.ndarray:
     return coef[1] * 2.0 * np.pi / n
 
 
+def thrust_acceleration(s: FormationSeries) -> np.ndarray:
+    """|F_applied| / m_i per row and body (S, N): delta-V per second of each control interval."""
+    return np.linalg.norm(s.thrust, axis=2) / s.masses
+
+
 def compute(s: FormationSeries, cone_angle: float, nu_dot: float, control_dt: float) -> dict:
     """All metrics of docs/metrics.md for the run recorded in s."""
     t = s.t
@@ -66,7 +71,7 @@ def compute(s: FormationSeries, cone_angle: float, nu_dot: float, control_dt: fl
     radial = np.linalg.norm(r_e, axis=2)
     has_tethers = s.tether_length.shape[1] > 0
     return {
-        'delta_v_total_m_s': float((thrust_mag / s.masses).sum() * control_dt),
+        'delta_v_total_m_s': float(thrust_acceleration(s).sum() * control_dt),
         'thruster_firings': int((thrust_mag > 0.0).sum()),
         'tether_length_min_m': float(s.tether_length.min()) if has_tethers else None,
         'tether_length_max_m': float(s.tether_length.max()) if has_tethers else None,

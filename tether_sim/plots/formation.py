@@ -1,6 +1,7 @@
 """The standard formation figures of section 5.3: tether lengths, distance from CoM, and body
 paths relative to the CoM in the orbit and stroboscopic frames with the tethers drawn taut
-(solid black) or slack (dashed grey) at the last sample, and the local angular momentum h.
+(solid black) or slack (dashed grey) at the last sample, and the local angular momentum h;
+and the actuators' figures: delta-V and thruster firings over time, reel (unstretched) lengths.
 """
 from pathlib import Path
 
@@ -8,7 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from ..core.frames import strobo_from_orbit
-from ..core.metrics import orbit_and_strobo
+from ..core.metrics import orbit_and_strobo, thrust_acceleration
 from ..core.series import FormationSeries
 
 COLOURS = ('tab:red', 'tab:blue', 'tab:green', 'tab:orange', 'tab:purple', 'tab:brown', 'black')
@@ -91,4 +92,43 @@ def formation_figures(series: FormationSeries, cone_angle: float, out_dir: Path,
     paths.append(_frame_plot(out_dir / 'positions_strobo_frame.png', r_s[idx], h_s[idx], slack_last,
                              series.pairs, series.body_names, 's',
                              f'{title}: positions wrt CoM, stroboscopic frame'))
+    return paths
+
+
+def _thrust_plot(path: Path, t, accel, control_dt: float, max_points: int, title: str):
+    """Cumulative delta-V (as metrics.compute books it) and firings per bin of intervals."""
+    dv = accel.sum(axis=1) * control_dt                # row k: the interval [t_k, t_k+1)
+    cumulative = np.concatenate([[0.0], np.cumsum(dv)[:-1]])
+    fired = (accel > 0.0).sum(axis=1)
+    width = max(1, -(-len(t) // max_points))           # intervals per bar, to keep bars visible
+    starts = np.arange(0, len(t), width)
+    fig, (ax_dv, ax_n) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
+    idx = _thin(len(t), max_points)
+    ax_dv.plot(t[idx], cumulative[idx], color='tab:red', lw=1.0)
+    ax_dv.set_ylabel('cumulative delta-V (m/s)')
+    ax_dv.set_title(f'{title}\ntotal {cumulative[-1]:.6g} m/s, {int(fired.sum())} firings', fontsize=10)
+    ax_n.bar(t[starts], np.add.reduceat(fired, starts), width=width * control_dt, align='edge',
+             color='tab:blue')
+    ax_n.set_ylabel(f'firings per {width * control_dt:g} s')
+    ax_n.set_xlabel('time (s)')
+    for ax in (ax_dv, ax_n):
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def actuator_figures(series: FormationSeries, control_dt: float, out_dir: Path, title: str,
+                     max_points: int = 4000) -> list[Path]:
+    """Delta-V and thruster firings over time (from the applied thrust), reel lengths."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    paths = [_thrust_plot(out_dir / 'delta_v_firings.png', series.t, thrust_acceleration(series),
+                          control_dt, max_points, f'{title}: delta-V and thruster firings')]
+    if series.unstretched_length.shape[1]:
+        idx = _thin(series.size, max_points)
+        paths.append(_time_plot(out_dir / 'reel_length.png', series.t[idx],
+                                list(series.unstretched_length[idx].T), list(series.tether_names),
+                                'unstretched length rho_o (m)', f'{title}: reel (unstretched) lengths'))
     return paths
