@@ -17,7 +17,8 @@ def _format_value(v) -> str:
     return str(v)
 
 
-def print_metrics(summary: dict, stream=sys.stdout) -> None:
+def print_metrics(summary: dict, stream=None) -> None:
+    stream = stream or sys.stdout   # looked up per call, so redirected stdout is honoured
     stream.write(f"scenario {summary['scenario']}: {summary['steps']} steps, {summary['duration_s']:g} s\n")
     width = max(len(k) for k in summary['metrics'])
     for k, v in summary['metrics'].items():
