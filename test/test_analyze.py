@@ -151,3 +151,10 @@ def test_programmed_reels_read_their_profile_from_a_recording(formation_recordin
     t, lengths = reel_profile(scenario, {'profile': 'recording', 'recording': str(path)})
     np.testing.assert_array_equal(t, result.series.t)
     np.testing.assert_array_equal(lengths, result.series.tether_length)
+
+
+def test_tether_replay_takes_replays_arguments_and_rejects_a_foreign_file(capsys, tmp_path):
+    path = tmp_path / 'foreign.mcap'
+    path.write_bytes(b'not a recording\n')
+    code = cli.main(['replay', str(path), '--rate', '5', '--topics', '/clock'])
+    assert code == 1 and 'not an MCAP recording' in capsys.readouterr().err

@@ -165,9 +165,10 @@ def build_parser() -> argparse.ArgumentParser:
     rp.set_defaults(func=cmd_report)
 
     from .replay_args import add_arguments
-    add_arguments(sub.add_parser('replay', help='republish a recording on sim time with /clock (ROS)',
-                                 description='Republish an MCAP recording on its topics, paced on '
-                                 'sim time with /clock. Exit 1 for a bad file.')).set_defaults(func=cmd_replay)
+    rl = sub.add_parser('replay', help='republish a recording on sim time with /clock (ROS)',
+                        description='Republish an MCAP recording on its topics, paced on sim time '
+                        'with /clock. Exit 1 for a bad file.')
+    add_arguments(rl).set_defaults(func=cmd_replay)
 
     d = sub.add_parser('demo', help=f'run the demo scenario ({DEMO_SCENARIO}) and say where its plots are')
     d.add_argument('--out', help='output directory (default runs/demo)')

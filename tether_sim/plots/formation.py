@@ -106,7 +106,8 @@ def _thrust_plot(path: Path, t, accel, control_dt: float, max_points: int, title
     idx = _thin(len(t), max_points)
     ax_dv.plot(t[idx], cumulative[idx], color='tab:red', lw=1.0)
     ax_dv.set_ylabel('cumulative delta-V (m/s)')
-    ax_dv.set_title(f'{title}\ntotal {cumulative[-1]:.6g} m/s, {int(fired.sum())} firings', fontsize=10)
+    ax_dv.set_title(f'{title}\ntotal {cumulative[-1]:.6g} m/s, {int(fired.sum())} firings',
+                    fontsize=10)
     ax_n.bar(t[starts], np.add.reduceat(fired, starts), width=width * control_dt, align='edge',
              color='tab:blue')
     ax_n.set_ylabel(f'firings per {width * control_dt:g} s')
