@@ -6,14 +6,17 @@ import numpy as np
 import pytest
 from mcap.reader import make_reader
 from mcap.writer import Writer
+from rclpy.serialization import serialize_message
+from std_msgs.msg import String
 
-from recorded_runs import cut, formation_recording, rigid_recording  # noqa: F401
+from recorded_runs import cut, formation_recording, rigid_recording, type_name  # noqa: F401
 from test_recording_format import write_sample
 from tether_sim import cli
 from tether_sim.analysis.recording_series import read_recording, series_from_mcap
 from tether_sim.core.series import FIELDS, FormationSeries
 from tether_sim.outputs import summary
 from tether_sim.profiles import reel_profile
+from tether_sim.recording.writer import RecordingWriter
 
 pytestmark = pytest.mark.timeout(300)
 
@@ -158,3 +161,13 @@ def test_tether_replay_takes_replays_arguments_and_rejects_a_foreign_file(capsys
     path.write_bytes(b'not a recording\n')
     code = cli.main(['replay', str(path), '--rate', '5', '--topics', '/clock'])
     assert code == 1 and 'not an MCAP recording' in capsys.readouterr().err
+
+
+def test_messages_that_break_the_wire_contract_are_a_clear_error(capsys, tmp_path):
+    path = tmp_path / 'bad_description.mcap'
+    with RecordingWriter(str(path)) as writer:
+        msg = String(data='{"kind": "formation"')   # cut JSON
+        channel = writer.add_channel('/simulator/description', type_name(msg))
+        writer.write(channel, serialize_message(msg), 0)
+    code, _, err = analyze(capsys, path)
+    assert code == 2 and '/simulator/description at log time 0 ns does not fit the wire contract' in err

@@ -13,6 +13,7 @@ the recorder may take state messages before the latched description, so those wa
 from __future__ import annotations
 
 import os
+import struct
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -81,13 +82,19 @@ class _Collector:
         self.torques: dict[int, tuple] = {}              # stamp ns -> torque command
 
     def add(self, message: RecordedMessage) -> None:
-        if message.topic == topics.DESCRIPTION:
-            if self.description is None:   # one run per file; a later one is not ours
-                self._start(Description.from_msg(self.reader.decode(message)))
-        elif self.description is None:
-            self.waiting.append(message)
-        else:
-            self._take(message)
+        try:
+            if message.topic == topics.DESCRIPTION:
+                if self.description is None:   # one run per file; a later one is not ours
+                    self._start(Description.from_msg(self.reader.decode(message)))
+            elif self.description is None:
+                self.waiting.append(message)
+            else:
+                self._take(message)
+        except (ValueError, TypeError, KeyError, struct.error) as exc:
+            # CRCs passed, so the bytes are as written: what was written is not the contract.
+            raise RecordingError(f'{self.reader.path}: {message.topic} at log time '
+                                 f'{message.log_time_ns} ns does not fit the wire contract: '
+                                 f'{type(exc).__name__}: {exc}') from exc
 
     def _start(self, description: Description) -> None:
         self.description = description
