@@ -63,6 +63,13 @@ class RunSeries:
         self.last = snap
         self.steps_received += 1
 
+    @property
+    def thrust_missing(self) -> int:
+        """Formation rows before the last with no applied-thrust message (taken as zero)."""
+        if not self.formation or self.series is None:
+            return 0
+        return sum(ns not in self._applied for ns, row in self._row.items() if row < self.series.size - 1)
+
     def rigid_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """t (S,), model states (S, 6 or 9) as the core integrates them, applied torque (S, 3)."""
         t = np.array([s.t for s in self._rigid])

@@ -51,9 +51,14 @@ def _drift_per_orbit(t: np.ndarray, y: np.ndarray, n: float) -> np.ndarray:
     return coef[1] * 2.0 * np.pi / n
 
 
+def thrust_acceleration(s: FormationSeries) -> np.ndarray:
+    """|F_applied| / m_i per row and body (S, N): delta-V per second of each control interval."""
+    return np.linalg.norm(s.thrust, axis=2) / s.masses
+
+
 def applied_delta_v(s: FormationSeries, control_dt: float) -> float:
     """Sum over bodies and control intervals of |F| / m_i dt: the impulse per unit mass applied."""
-    return float((np.linalg.norm(s.thrust, axis=2) / s.masses).sum() * control_dt)
+    return float(thrust_acceleration(s).sum() * control_dt)
 
 
 def compute(s: FormationSeries, cone_angle: float, nu_dot: float, control_dt: float) -> dict:

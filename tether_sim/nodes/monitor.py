@@ -19,11 +19,12 @@ from std_msgs.msg import Float64
 from tether_msgs_py import qos, topics
 from tether_msgs_py.metrics import flatten, metric_messages, metrics_message
 from tether_msgs_py.run_series import RunSeries, applied_topics
-from tether_sim.analysis.run_summary import RunSummary
+from tether_sim.analysis.run_summary import RunMetrics
 from tether_sim.nodes.listener import SnapshotListener
 from tether_sim.nodes.published_counts import PublishedCounter
 from tether_sim.nodes.runtime import EXIT_FAILED, EXIT_OK, make_node, node_main, subscribe_parts
 from tether_sim.outputs import save_series
+from tether_sim.scenario import load_scenario
 
 NODE_NAME = 'monitor'
 FINAL_WAIT_S = 10.0   # after the simulator's last word, for the last messages still in flight
@@ -45,14 +46,14 @@ class Monitor:
 
     def _on_description(self, desc) -> None:
         self.run_series = RunSeries(desc)
-        self.summarize = RunSummary(desc.scenario)
+        self.metrics = RunMetrics(load_scenario(desc.scenario))
         for topic in applied_topics(desc):
             subscribe_parts(self.node, WrenchStamped, topic, self.run_series.add_applied, qos.STREAM)
 
     def _on_snapshot(self, snap) -> None:
         self.run_series.add_snapshot(snap)
         if snap.t >= self._next_publish and self.run_series.steps_received > 1:
-            self._publish(snap.t, self.summarize(self.run_series)['metrics'])
+            self._publish(snap.t, self.metrics(self.run_series)[1])
             self._next_publish = snap.t + self.period
 
     def _publish(self, t: float, metrics: dict) -> None:
@@ -72,7 +73,7 @@ class Monitor:
         if self.run_series is None or self.run_series.last is None:
             print('error: monitor: the run ended before any step arrived', file=sys.stderr, flush=True)
             return EXIT_FAILED
-        summary = self.summarize(self.run_series)
+        summary = self.metrics.summary(self.run_series)
         summary['simulator'] = {'state': final['state'], 'message': final.get('message', '')}
         if not complete:
             summary['incomplete'] = f'last step received {self.run_series.last.step} of {final["step"]}'
@@ -87,8 +88,8 @@ class Monitor:
         if self.summary_path:
             Path(self.summary_path).write_text(json.dumps(summary, indent=2) + '\n')
         if self.series_path and self.run_series.formation:
-            setup = self.summarize.setup
-            save_series(Path(self.series_path), self.run_series.series, self.summarize.scenario.data,
+            setup = self.metrics.setup
+            save_series(Path(self.series_path), self.run_series.series, self.metrics.scenario.data,
                         setup.cone_angle, setup.nu_dot, setup.control_dt)
 
 
