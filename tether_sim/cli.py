@@ -132,9 +132,25 @@ def cmd_replay(args) -> int:
 
 
 def cmd_demo(args) -> int:
-    args.scenario, args.set, args.json = DEMO_SCENARIO, [], False
-    args.out, args.no_plots, args.quiet = args.out or 'runs/demo', False, False
-    return cmd_run(args)
+    """The baseline half-spring run through the node suite in lockstep, recorded, and its report."""
+    from .analysis.recorded_run import analyze
+    from .analysis.recording_series import read_recording
+    from .launch import launch
+    from .report.html import write_report
+    out = Path(args.out or 'runs/demo')
+    out.mkdir(parents=True, exist_ok=True)
+    record = out / f'{DEMO_SCENARIO}.mcap'
+    record.unlink(missing_ok=True)
+    result = launch(DEMO_SCENARIO, record=str(record))
+    if result.summary is None or result.exit_code:
+        sys.stderr.write(f'error: the demo run failed ({", ".join(result.failed)}); logs in {result.log_dir}\n')
+        return result.exit_code or 1
+    print("monitor's summary:")
+    print_metrics(result.summary)
+    report = write_report(analyze(read_recording(record)), out / 'report.html')
+    print(f'recording: {record} ({sum(t["recorded"] for t in result.record_report["topics"].values())} messages)')
+    print(f'report with the plots: {report}')
+    return 0
 
 
 def cmd_sweep(args) -> int:
@@ -250,7 +266,10 @@ def build_parser() -> argparse.ArgumentParser:
                         'with /clock. Exit 1 for a bad file.')
     add_arguments(rl).set_defaults(func=cmd_replay)
 
-    d = sub.add_parser('demo', help=f'run the demo scenario ({DEMO_SCENARIO}) and say where its plots are')
+    d = sub.add_parser('demo', help=f'{DEMO_SCENARIO} through the node suite: summary, recording, HTML report',
+                       description=f'Launch {DEMO_SCENARIO} (thrusters as half-springs, 10,000 s at a 0.1 s '
+                       'control interval) as ROS 2 nodes in lockstep with the recorder, print the monitor\'s '
+                       'summary, and write the MCAP recording and an HTML report with the plots to --out.')
     d.add_argument('--out', help='output directory (default runs/demo)')
     d.set_defaults(func=cmd_demo)
     return p

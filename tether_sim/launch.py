@@ -151,7 +151,9 @@ class Launch:
     def _supervise(self) -> LaunchResult:
         sim = self.nodes['simulator']
         failed = {}
+        progress = _Progress(sim.log, enabled=not self.quiet)
         while sim.proc.poll() is None and not self._stopping:
+            progress.show()
             for name, node in self.nodes.items():
                 code = node.proc.poll()
                 if code is not None and name != 'simulator' and code != 0:
@@ -159,6 +161,7 @@ class Launch:
             if failed:
                 break
             time.sleep(0.1)
+        progress.finish()
         if self._stopping:
             self._say('interrupted: stopping every node')
             return self._finish(EXIT_INTERRUPTED, failed)
@@ -216,6 +219,38 @@ class Launch:
                 deadline = time.monotonic() + STOP_GRACE_S
                 while time.monotonic() < deadline and any(n.proc.poll() is None for n in alive):
                     time.sleep(0.05)
+
+
+class _Progress:
+    """The simulator's latest PROGRESS line on stderr: one updating line on a terminal, else a
+    plain line every LOG_EVERY_S."""
+
+    LOG_EVERY_S = 10.0
+
+    def __init__(self, log: Path, enabled: bool):
+        self.log, self.enabled = log, enabled
+        self.tty = sys.stderr.isatty()
+        self.last_text, self.last_time, self.shown = '', 0.0, False
+
+    def show(self) -> None:
+        if not self.enabled or not self.log.exists():
+            return
+        lines = [ln for ln in self.log.read_text(errors='replace').splitlines()[-20:] if ln.startswith('PROGRESS ')]
+        if not lines:
+            return
+        step, total, rate = (int(x) for x in lines[-1].split()[1:4])
+        left = (total - step) / rate if rate else float('inf')
+        text = f'launch: step {step}/{total} ({100.0 * step / max(total, 1):.1f}%, {rate} steps/s, ~{left:.0f} s left)'
+        now = time.monotonic()
+        if text == self.last_text or (not self.tty and now - self.last_time < self.LOG_EVERY_S):
+            return
+        sys.stderr.write(('\r' + text + ' ') if self.tty else text + '\n')
+        sys.stderr.flush()
+        self.last_text, self.last_time, self.shown = text, now, True
+
+    def finish(self) -> None:
+        if self.shown and self.tty:
+            sys.stderr.write('\n')
 
 
 def launch(scenario_ref: str, overrides=(), **kwargs) -> LaunchResult:

@@ -63,6 +63,10 @@ class FormationSimulation:
         return self.setup.control_dt
 
     @property
+    def n_steps(self) -> int:
+        return self.setup.n_steps
+
+    @property
     def body_names(self) -> tuple[str, ...]:
         return self.setup.topology.body_names
 

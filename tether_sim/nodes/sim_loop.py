@@ -36,6 +36,7 @@ from tether_sim.nodes.runtime import Waiter, subscribe_parts
 
 LOCKSTEP, REALTIME = 'lockstep', 'realtime'
 FINAL_ACK_TIMEOUT = Duration(seconds=2.0)   # a dead subscriber must not hold up the exit
+PROGRESS_EVERY_S = 2.0
 
 
 @dataclass
@@ -68,6 +69,7 @@ class SimulatorLoop:
         self.waiter = Waiter(node)
         self.paused, self._single_steps, self._reset_requested = start_paused, 0, False
         self.followers = followers
+        self._last_progress = time.monotonic()
 
         pub = node.create_publisher
         self.counter = PublishedCounter(node)   # lets a recorder check it lost nothing
@@ -122,6 +124,7 @@ class SimulatorLoop:
                 self._publish_applied(snap)
                 snap = self.sim.advance()
                 self.stats.steps += 1
+                self._report_progress(snap, wall0)
         except LockstepError as err:
             self._publish_status(FAILED, self.sim.snapshot(), str(err))
             self._status_pub.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # followers learn why and stop
@@ -133,6 +136,14 @@ class SimulatorLoop:
                   self.counter.publisher):
             p.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # the last step reaches monitor and recorder before exit
         return self.stats
+
+    def _report_progress(self, snap, wall0: float) -> None:
+        """A PROGRESS line on stdout every PROGRESS_EVERY_S of wall time (the launcher shows it)."""
+        now = time.monotonic()
+        if now - self._last_progress >= PROGRESS_EVERY_S:
+            self._last_progress = now
+            total = getattr(self.sim, 'n_steps', None) or 0
+            print(f'PROGRESS {snap.step} {total} {self.stats.steps / max(now - wall0, 1e-9):.0f}', flush=True)
 
     def _publish_step(self, snap) -> None:
         self._state_out = cv.state_messages(snap, self._state_out)
