@@ -10,7 +10,8 @@ from .series import FormationSeries
 
 METRIC_NAMES = ('delta_v_total_m_s', 'thruster_firings', 'tether_length_min_m', 'tether_length_max_m',
                 'tether_breathing_m', 'radial_breathing_m', 'slack_events', 'strobo_out_of_plane_max_m',
-                'spin_axis_drift_max_deg', 'in_track_drift_m_per_orbit', 'spin_rate_ratio')
+                'spin_axis_drift_max_deg', 'in_track_drift_m_per_orbit', 'spin_rate_ratio',
+                'slack_fraction_late', 'unstretched_length_final_m')
 
 
 def relative_motion(s: FormationSeries):
@@ -87,4 +88,6 @@ def compute(s: FormationSeries, cone_angle: float, nu_dot: float, control_dt: fl
         'spin_axis_drift_max_deg': float(np.degrees(np.arccos(cosang)).max()),
         'in_track_drift_m_per_orbit': [float(x) for x in _drift_per_orbit(t, r_e[:, :, 1], nu_dot)],
         'spin_rate_ratio': float(spin_rate / nu_dot),
+        'slack_fraction_late': float(slack[late].mean()) if has_tethers else None,
+        'unstretched_length_final_m': [float(x) for x in s.unstretched_length[-1]],
     }

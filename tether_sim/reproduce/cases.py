@@ -12,6 +12,7 @@ from ..fidelity import PUBLISHED_THRUST_STIFFNESS_N_PER_M
 from ..scenario import load_scenario
 from ..scenario.build import build_formation, orbit_radius
 from . import runs
+from .chapter_4_and_kumar import kumar_range_rows, rigid_body_rows
 from .orbit_periods import lp_energy_difference, lp_period_difference, orbital_energy, period_from_state
 from .report import Row, at_most, derived, holds, within
 from .runs import RunSpec
@@ -316,6 +317,8 @@ CASES = {c.name: c for c in [
     Case('table_6_5', (), table_6_5_rows),
     Case('table_6_6', (), table_6_6_rows),
     Case('chapter_7', _both('half_spring_optimized_lp40'), chapter_7_rows),
+    Case('chapter_4', (), rigid_body_rows),
+    Case('kumar_range', (), kumar_range_rows),
 ]}
 
 

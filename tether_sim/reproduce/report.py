@@ -35,10 +35,10 @@ class Row:
         return {k: getattr(self, k) for k in KEYS}
 
 
-def within(case, quantity, unit, published, seed, physical, tolerance, why, why_not='') -> Row:
-    """A row reproduced when |seed - published| <= tolerance |published|."""
-    ok = abs(seed - published) <= tolerance * abs(published)
-    tol = f'{100 * tolerance:g}%'
+def within(case, quantity, unit, published, seed, physical, tolerance, why, why_not='', absolute=False) -> Row:
+    """A row reproduced when |seed - published| <= tolerance |published| (or <= tolerance, absolute)."""
+    ok = abs(seed - published) <= (tolerance if absolute else tolerance * abs(published))
+    tol = f'+/- {tolerance:g} {unit}'.rstrip() if absolute else f'{100 * tolerance:g}%'
     status = f'reproduced within {tol}' if ok else f'NOT reproduced within {tol}: {why_not}'
     return Row(case, quantity, unit, published, seed, physical, _join(status, why), ok)
 
