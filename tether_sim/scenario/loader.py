@@ -7,6 +7,7 @@ import copy
 import math
 import os
 import re
+import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -33,7 +34,8 @@ def yaml_load(text: str):
 
 
 def config_dir() -> Path:
-    """config/ of a source checkout or editable install, else the installed share directory."""
+    """config/ of a source checkout or editable install, else the installed share directory:
+    the colcon install's (ament index), or a plain pip install's data files under sys.prefix."""
     env = os.environ.get('TETHER_CONFIG_DIR')
     if env:
         return Path(env)
@@ -43,8 +45,8 @@ def config_dir() -> Path:
     try:
         from ament_index_python.packages import get_package_share_directory
         return Path(get_package_share_directory(PACKAGE)) / 'config'
-    except (ImportError, LookupError, OSError):
-        return here
+    except (ImportError, LookupError, OSError, ValueError):
+        return Path(sys.prefix) / 'share' / PACKAGE / 'config'
 
 
 def presets_dir() -> Path:
