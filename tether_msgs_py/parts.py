@@ -8,7 +8,8 @@ only, so there is one assembly code path; tests check the two readers agree fiel
 
 CDR here is the plain (XCDR1) little-endian encoding every ROS 2 RMW on x86 and ARM writes: a
 4-byte encapsulation header (0x00 0x01), then fields aligned to their size relative to the end
-of that header. Anything else is refused rather than misread.
+of that header. Anything else is refused rather than misread: ``decode`` raises
+``MalformedMessage`` (a ValueError) for bytes that are not a message of the type.
 """
 from __future__ import annotations
 
@@ -21,6 +22,10 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
 
 from tether_msgs_py.stamps import stamp_ns
+
+
+class MalformedMessage(ValueError):
+    """Bytes that do not decode as the expected message type (wrong encoding, cut, garbage)."""
 
 
 class OdometryPart(NamedTuple):
@@ -154,7 +159,10 @@ _DECODERS = {Odometry: _odometry, JointState: _joint_state, WrenchStamped: _wren
 
 def decode(msg_type, data: bytes):
     """Part of a serialized message of ``msg_type`` (as a raw subscription delivers it)."""
-    return _DECODERS[msg_type](_Reader(data))
+    try:
+        return _DECODERS[msg_type](_Reader(data))
+    except (ValueError, struct.error, UnicodeDecodeError) as err:
+        raise MalformedMessage(f'{len(data)} bytes that are not a {msg_type.__name__}: {err}') from err
 
 
 def decodable(msg_type) -> bool:

@@ -32,11 +32,22 @@ def make_node(name: str, *, use_sim_time: bool) -> Node:
     return rclpy.create_node(name, parameter_overrides=[Parameter('use_sim_time', value=use_sim_time)])
 
 
-def subscribe_parts(node: Node, msg_type, topic: str, callback: Callable, qos) -> None:
+def subscribe_parts(node: Node, msg_type, topic: str, callback: Callable, qos,
+                    on_malformed: Callable | None = None) -> None:
     """Raw subscription whose callback gets ``(topic, part)``: the CDR bytes are read directly
-    (tether_msgs_py.parts), skipping rclpy's deserialization into message objects."""
-    node.create_subscription(msg_type, topic, lambda data: callback(topic, parts.decode(msg_type, data)),
-                             qos, raw=True)
+    (tether_msgs_py.parts), skipping rclpy's deserialization into message objects. Bytes that
+    do not decode go to ``on_malformed(topic, error)`` when given (a receiver facing outside
+    senders must survive them), else the MalformedMessage propagates."""
+    def take(data: bytes) -> None:
+        try:
+            part = parts.decode(msg_type, data)
+        except parts.MalformedMessage as err:
+            if on_malformed is None:
+                raise
+            on_malformed(topic, err)
+            return
+        callback(topic, part)
+    node.create_subscription(msg_type, topic, take, qos, raw=True)
 
 
 class Waiter:

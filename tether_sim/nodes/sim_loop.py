@@ -10,6 +10,11 @@ for are given to the loop. What was applied after limits (``.applied_thrust`` of
 Pacing ``lockstep`` waits for every controller's reply to step k before advancing
 (deterministic); ``realtime`` advances on the wall clock at ``rate`` x real time with the latest
 reply of each controller, counting stale replies and overruns.
+
+Replies that break the contract never stop the run: each kind (stale or early stamp, bytes
+that are not the topic's type, a reel command naming unknown tethers, a manifest topic this
+scenario has no actuator for) is counted in ``RunStats`` and logged once; what the command
+guard does with bad values (NaN, over the limit, negative lengths) it counts itself.
 """
 from __future__ import annotations
 
@@ -46,6 +51,8 @@ class RunStats:
     stale: int = 0         # replies for a step already left behind
     early: int = 0         # replies stamped ahead of the current step
     rejected: int = 0      # replies that did not decode (e.g. unknown tether names)
+    malformed: int = 0     # command messages whose bytes are not their topic's type
+    unknown_topics: int = 0  # manifest topics with no actuator in this scenario (ignored)
     overruns: int = 0      # realtime: steps that finished after their wall-clock deadline
     held: dict = field(default_factory=dict)  # realtime: steps a controller's reply was not fresh
     wall_s: float = 0.0    # wall time from the first step published to the last
@@ -70,6 +77,7 @@ class SimulatorLoop:
         self.paused, self._single_steps, self._reset_requested = start_paused, 0, False
         self.followers = followers
         self._last_progress = time.monotonic()
+        self._warned: set[str] = set()   # fault kinds already logged
 
         pub = node.create_publisher
         self.counter = PublishedCounter(node)   # lets a recorder check it lost nothing
@@ -89,8 +97,9 @@ class SimulatorLoop:
         node.create_subscription(DiagnosticArray, topics.LOCKSTEP_READY, self._on_manifest, qos.LATCHED_READER)
         self.collector: StepCollector | None = None
         self._latest: dict[str, object] = {}   # realtime: last reply part per command topic
-        for topic, msg_type in cv.command_types(self.description, cv.command_kinds(self.description)).items():
-            subscribe_parts(node, msg_type, topic, self._on_command, qos.STREAM)
+        self._command_types = cv.command_types(self.description, cv.command_kinds(self.description))
+        for topic, msg_type in self._command_types.items():
+            subscribe_parts(node, msg_type, topic, self._on_command, qos.STREAM, self._on_malformed)
         for name, handler in ((topics.SRV_PAUSE, self._srv_pause), (topics.SRV_RESUME, self._srv_resume),
                               (topics.SRV_STEP, self._srv_step), (topics.SRV_RESET, self._srv_reset)):
             node.create_service(Trigger, name, handler)
@@ -104,7 +113,8 @@ class SimulatorLoop:
         try:
             self._await_manifests()
             self._await_subscribers()
-            self.collector = StepCollector({c: self.manifests[c] for c in self.description.controllers})
+            self.collector = StepCollector({c: self._known_topics(self.manifests[c])
+                                            for c in self.description.controllers})
             snap = self.sim.snapshot()
             wall0, t0 = time.monotonic(), snap.t
             while True:
@@ -164,6 +174,21 @@ class SimulatorLoop:
         for topic, msg in self._applied_out.items():
             self.counter.publish(self._applied_pubs[topic], msg)
 
+    def _warn_once(self, kind: str, text: str) -> None:
+        if kind not in self._warned:
+            self._warned.add(kind)
+            self.node.get_logger().warning(f'{text} [{kind}; counting further ones]')
+
+    def _known_topics(self, manifest: Manifest) -> Manifest:
+        """The manifest without topics this simulator has no actuator for (e.g. a satellite the
+        scenario lacks): waiting for them would stall lockstep on messages nobody takes."""
+        unknown = [t for t in manifest.command_topics if t not in self._command_types]
+        if unknown:
+            self.stats.unknown_topics += len(unknown)
+            self._warn_once('unknown_topics', f'ignoring command topics {unknown} of {manifest.controller!r}: '
+                                              f'no such actuator in this scenario')
+        return Manifest(manifest.controller, tuple(t for t in manifest.command_topics if t in self._command_types))
+
     def _await_manifests(self) -> None:
         wanted = self.description.controllers
         if not self.waiter.spin_until(lambda: all(c in self.manifests for c in wanted), self.startup_timeout):
@@ -222,8 +247,8 @@ class SimulatorLoop:
                 commands[controller] = cv.command_from_parts(self.description, parts)
             except ValueError as err:
                 self.stats.rejected += 1
-                if self.stats.rejected == 1:
-                    self.node.get_logger().warning(f'rejected command from {controller!r}: {err} (counting further ones)')
+                self._warn_once('rejected', f'rejected command from {controller!r}: {err}; it gets no command '
+                                            f'this interval')
                 commands[controller] = Command()
         return commands
 
@@ -242,9 +267,17 @@ class SimulatorLoop:
             return   # before the manifests: transient-local redelivers what matters
         if self.pacing == LOCKSTEP:
             self.collector.add(topic, part)
+            if self.collector.stale > self.stats.stale:
+                self._warn_once('stale', f'dropped a reply on {topic} stamped {part.ns} ns: a step already left')
+            if self.collector.early > self.stats.early:
+                self._warn_once('early', f'dropped a reply on {topic} stamped {part.ns} ns: ahead of the current step')
             self.stats.stale, self.stats.early = self.collector.stale, self.collector.early
         else:
             self._latest[topic] = part
+
+    def _on_malformed(self, topic: str, err) -> None:
+        self.stats.malformed += 1
+        self._warn_once('malformed', f'dropped a message on {topic}: {err}')
 
     def _hold_while_paused(self) -> None:
         while self.paused and not self._single_steps and not self._reset_requested:
@@ -255,7 +288,7 @@ class SimulatorLoop:
         self._reset_requested = False
         self.sim.reset()
         self._latest.clear()
-        self.stats = RunStats()
+        self.stats = RunStats(unknown_topics=self.stats.unknown_topics)   # the topics stay ignored
         return self.sim.snapshot()
 
     def _publish_status(self, state: str, snap, detail: str = '') -> None:
