@@ -4,8 +4,9 @@ import os
 import sys
 
 import numpy as np
+import pytest
 
-from ros_helpers import session_domain_id
+from ros_helpers import REPO, session_domain_id
 from tether_sim.launch import Launch
 from tether_sim.outputs import load_series
 from tether_sim.scenario import load_scenario
@@ -14,6 +15,13 @@ from tether_sim.scenario import load_scenario
 def launch(name: str, *overrides: str, **kwargs):
     os.environ['TETHER_DOMAIN_ID'] = str(session_domain_id())
     return Launch(load_scenario(name, list(overrides)), quiet=True, **kwargs).run()
+
+
+@pytest.fixture
+def importable_test_modules(monkeypatch):
+    """Node processes a launch starts can import test-only node modules (Launch(node_modules=...))."""
+    monkeypatch.setenv('PYTHONPATH', os.pathsep.join(filter(None, [str(REPO / 'test'), str(REPO),
+                                                                   os.environ.get('PYTHONPATH')])))
 
 
 def node_argv(module: str, scenario: str, *overrides: str, params=()) -> list[str]:

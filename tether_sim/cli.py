@@ -48,9 +48,13 @@ def cmd_run(args) -> int:
 
 
 def cmd_launch(args) -> int:
-    from .launch import launch
-    result = launch(args.scenario, args.set, record=args.record, realtime=args.realtime,
-                    step_timeout=args.step_timeout)
+    from .launch import DomainBusy, launch
+    try:
+        result = launch(args.scenario, args.set, record=args.record, realtime=args.realtime,
+                        step_timeout=args.step_timeout)
+    except DomainBusy as e:
+        sys.stderr.write(f'error: {e}\n')
+        return 1
     if result.summary is not None:
         if args.json:
             json.dump(result.summary | ({'recording': result.record_report} if result.record_report else {}),

@@ -4,10 +4,15 @@ Starts the recorder (with --record) first, then the monitor, the scenario's cont
 simulator, each as its own process (`python -m <module> --ros-args ...`), all given the same
 resolved scenario file; waits for the simulator to finish, lets the monitor deliver its summary,
 finishes the recording, and stops everything. Ctrl-C or SIGTERM stops every node cleanly; a
-node that dies is named, the rest are stopped, and the exit status is non-zero.
+node that dies is named with why (its error lines), the rest are stopped (SIGINT, SIGTERM,
+then SIGKILL to each process group), and the exit status is non-zero.
+
+The domain id is claimed with an exclusive lock on a file per id (``domain_lock_path``), held
+for the whole launch, so concurrent launches on one machine never share a domain.
 """
 from __future__ import annotations
 
+import fcntl
 import json
 import os
 import random
@@ -37,6 +42,10 @@ STOP_GRACE_S = 10.0
 EXIT_NODE_FAILED, EXIT_INTERRUPTED = 1, 130
 
 
+class DomainBusy(RuntimeError):
+    """No domain id could be claimed: each is held by another launch on this machine."""
+
+
 def isolated_env(domain_id: int, log_dir: Path) -> dict:
     """Environment for every node: own domain, discovery on this machine only, explicit RMW."""
     env = dict(os.environ)
@@ -46,11 +55,48 @@ def isolated_env(domain_id: int, log_dir: Path) -> dict:
     return env
 
 
-def pick_domain_id() -> int:
-    """A domain id from DOMAIN_IDS; TETHER_DOMAIN_ID chooses one explicitly."""
+def domain_lock_path(domain_id: int) -> Path:
+    return Path(tempfile.gettempdir()) / f'tether_ros_domain_{domain_id}.lock'
+
+
+def candidate_domain_ids() -> list[int]:
+    """TETHER_DOMAIN_ID names one id; TETHER_DOMAIN_IDS=LO-HI narrows the pool (e.g. for tests
+    that share a machine); else DOMAIN_IDS, in random order so launches rarely contend."""
     if 'TETHER_DOMAIN_ID' in os.environ:
-        return int(os.environ['TETHER_DOMAIN_ID'])
-    return random.Random(os.getpid() ^ time.time_ns()).choice(DOMAIN_IDS)
+        return [int(os.environ['TETHER_DOMAIN_ID'])]
+    pool = DOMAIN_IDS
+    if 'TETHER_DOMAIN_IDS' in os.environ:
+        lo, hi = (int(x) for x in os.environ['TETHER_DOMAIN_IDS'].split('-'))
+        pool = range(lo, hi + 1)
+    return random.Random(os.getpid() ^ time.time_ns()).sample(list(pool), len(pool))
+
+
+def claim_domain_id():
+    """(domain id, open lock file): the first candidate whose lock no other process holds. The
+    kernel drops the lock when its holder exits, however it exits, so no lock outlives a launch."""
+    ids = candidate_domain_ids()
+    for domain_id in ids:
+        try:
+            lock = open(domain_lock_path(domain_id), 'a')
+        except OSError:
+            continue   # e.g. another user's lock file
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            lock.close()
+            continue
+        return domain_id, lock
+    raise DomainBusy(f'ROS domain {ids[0]} is in use by another tether launch (lock {domain_lock_path(ids[0])})'
+                     if len(ids) == 1 else f'every ROS domain id {min(ids)}-{max(ids)} is in use by another '
+                     f'tether launch')
+
+
+def describe_exit(code: int | None) -> str:
+    if code is None:
+        return 'did not stop'
+    if code < 0:
+        return f'was killed by {signal.Signals(-code).name}'
+    return f'exited with {code}' + (' (interrupted)' if code == EXIT_INTERRUPTED else '')
 
 
 @dataclass
@@ -61,6 +107,23 @@ class Node:
 
     def output(self) -> str:
         return self.log.read_text(errors='replace') if self.log.exists() else ''
+
+    def why(self) -> list[str]:
+        """Its error lines (ERROR logs, ``error:``), else its last lines (e.g. a traceback's)."""
+        lines = [ln for ln in self.output().splitlines() if ln.strip()]
+        errors = [ln for ln in lines if 'ERROR' in ln or ln.startswith('error:')]
+        return (errors or lines)[-5:]
+
+    def group_alive(self) -> bool:
+        """Whether anything of its process group (it leads one) is still running."""
+        self.proc.poll()   # reap the leader: an unreaped exit would still count
+        try:
+            os.killpg(self.proc.pid, 0)
+        except ProcessLookupError:
+            return False
+        except PermissionError:
+            pass
+        return True
 
 
 @dataclass
@@ -79,17 +142,24 @@ class LaunchResult:
 
 
 class Launch:
+    """One launch. ``nodes`` (name -> Node, filled as they start) lets a caller, e.g. a fault
+    test, see each node's pid and log while ``run()`` supervises; ``node_modules`` replaces
+    the module a node is started from (a test-only stand-in under the same node name);
+    ``stop_grace_s`` is how long each stop signal is given before the next."""
+
     def __init__(self, scenario: Scenario, record: str | None = None, realtime: float | None = None,
-                 step_timeout: float = 5.0, quiet: bool = False):
+                 step_timeout: float = 5.0, quiet: bool = False, node_modules: dict | None = None,
+                 stop_grace_s: float = STOP_GRACE_S):
         self.scenario, self.record, self.realtime = scenario, record, realtime
-        self.step_timeout, self.quiet = step_timeout, quiet
+        self.step_timeout, self.quiet, self.stop_grace_s = step_timeout, quiet, stop_grace_s
+        self.modules = NODE_MODULES | (node_modules or {})
+        self.domain_id, self._domain_lock = claim_domain_id()
         self.work = Path(tempfile.mkdtemp(prefix=f'tether_{scenario.name}_'))
-        self.domain_id = pick_domain_id()
         self.env = isolated_env(self.domain_id, self.work / 'ros_log')
         self.scenario_file = self.work / f'{scenario.name}.yaml'   # the loader names a file's scenario by its stem
         self.scenario_file.write_text(yaml.safe_dump(scenario.data, sort_keys=False))
         self.nodes: dict[str, Node] = {}
-        self._stopping = False
+        self._stopping: int | None = None   # the signal that interrupted the launch
 
     def _say(self, text: str) -> None:
         if not self.quiet:
@@ -98,7 +168,7 @@ class Launch:
 
     def _start(self, name: str, *ros_args: str) -> Node:
         log = self.work / f'{name}.log'
-        argv = [sys.executable, '-m', NODE_MODULES[name], '--ros-args', '-p',
+        argv = [sys.executable, '-m', self.modules[name], '--ros-args', '-p',
                 f'scenario:={self.scenario_file}', *ros_args]
         with open(log, 'w') as out:
             proc = subprocess.Popen(argv, env=self.env, stdout=out, stderr=subprocess.STDOUT,
@@ -125,9 +195,10 @@ class Launch:
             for s, h in old.items():
                 signal.signal(s, h)
             self._stop_all()
+            self._domain_lock.close()   # releases the domain id
 
     def _on_signal(self, signum, frame) -> None:
-        self._stopping = True
+        self._stopping = signum
 
     def _run(self) -> LaunchResult:
         self._say(f'scenario {self.scenario.name} on ROS domain {self.domain_id}; logs in {self.work}')
@@ -145,14 +216,14 @@ class Launch:
         if self.realtime:
             sim_args += ['-p', 'pacing:=realtime', '-p', f'rate:={self.realtime}']
         self._start('simulator', *sim_args)
-        self._say('started ' + ', '.join(self.nodes))
+        self._say('started ' + ', '.join(f'{n} (pid {node.proc.pid})' for n, node in self.nodes.items()))
         return self._supervise()
 
     def _supervise(self) -> LaunchResult:
         sim = self.nodes['simulator']
         failed = {}
         progress = _Progress(sim.log, enabled=not self.quiet)
-        while sim.proc.poll() is None and not self._stopping:
+        while sim.proc.poll() is None and self._stopping is None:
             progress.show()
             for name, node in self.nodes.items():
                 code = node.proc.poll()
@@ -162,8 +233,8 @@ class Launch:
                 break
             time.sleep(0.1)
         progress.finish()
-        if self._stopping:
-            self._say('interrupted: stopping every node')
+        if self._stopping is not None:
+            self._say(f'interrupted by {signal.Signals(self._stopping).name}: stopping every node')
             return self._finish(EXIT_INTERRUPTED, failed)
         if sim.proc.returncode not in (None, 0):
             failed['simulator'] = sim.proc.returncode
@@ -173,7 +244,7 @@ class Launch:
             if name == 'recorder':
                 continue
             try:
-                code = node.proc.wait(STOP_GRACE_S + 20.0)
+                code = node.proc.wait(self.stop_grace_s + 20.0)
             except subprocess.TimeoutExpired:
                 code = None
             if code != 0:
@@ -182,10 +253,21 @@ class Launch:
 
     def _finish(self, code: int, failed: dict) -> LaunchResult:
         for name, exit_code in failed.items():
-            last = [ln for ln in self.nodes[name].output().splitlines() if ln.strip()][-5:]
-            self._say(f'node {name} ' + ('did not stop' if exit_code is None else f'exited with {exit_code}')
-                      + (':\n    ' + '\n    '.join(last) if last else ''))
+            why = self.nodes[name].why() if (exit_code or 0) > 0 else []   # a signal death is its own why
+            self._say(f'node {name} {describe_exit(exit_code)}' + (':\n    ' + '\n    '.join(why) if why else ''))
+        running = [n for n, node in self.nodes.items() if node.proc.poll() is None]
+        if code and running:
+            sim = self.nodes.get('simulator')
+            killed = sim is not None and (sim.proc.poll() or 0) < 0   # it never said the run ended
+            self._say(f'stopping {", ".join(running)}'
+                      + (': the simulator was killed, so no final status reached them' if killed else ''))
         self._stop_all()
+        left = [n for n, node in self.nodes.items() if node.group_alive()]
+        if left:
+            code = code or EXIT_NODE_FAILED
+            self._say(f'could not stop {", ".join(left)}')
+        elif code:
+            self._say('every node is stopped')
         summary_file = self.work / 'summary.json'
         summary = json.loads(summary_file.read_text()) if summary_file.exists() else None
         record_report = None
@@ -216,7 +298,7 @@ class Launch:
                         os.killpg(node.proc.pid, sig)
                     except ProcessLookupError:
                         pass
-                deadline = time.monotonic() + STOP_GRACE_S
+                deadline = time.monotonic() + self.stop_grace_s
                 while time.monotonic() < deadline and any(n.proc.poll() is None for n in alive):
                     time.sleep(0.05)
 
