@@ -67,7 +67,7 @@ def test_page_loads_nothing_from_outside(pages):
 def test_partial_recording_says_so_prominently(pages):
     html = pages['partial'][1].read_text()
     assert '<title>tether report: half_spring_lp40 (PARTIAL)</title>' in html
-    assert re.search(r'<div class="partial" id="notes"><p>PARTIAL RESULT: this recording was cut '
+    assert re.search(r'<div class="partial" id="notes"><p>PARTIAL RESULT: the recording was cut '
                      r'short.</p>.*the file was cut short', html)
 
 

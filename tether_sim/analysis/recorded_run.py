@@ -6,6 +6,7 @@ from dataclasses import dataclass
 from tether_sim.core.rigid import RigidBodyRun
 from tether_sim.core.series import FormationSeries
 from tether_sim.core.simulation import FormationSetup
+from tether_msgs_py.lockstep import FINISHED
 from tether_sim.outputs import run_summary
 
 from .run_summary import RunMetrics
@@ -21,8 +22,14 @@ class RecordedAnalysis:
     setup: FormationSetup | None = None   # formation runs: cone angle, control interval, ...
 
     @property
+    def unfinished(self) -> bool:
+        """The file holds a run that stopped early (the simulator failed, was killed or
+        interrupted); a recording without any status (e.g. made by other tools) is not judged."""
+        return self.run.status.run_state not in (None, FINISHED)
+
+    @property
     def partial(self) -> bool:
-        return not self.run.status.complete
+        return not self.run.status.complete or self.unfinished
 
     def notes(self) -> list[str]:
         """What a reader of the result must know: partial file, lost steps, missing thrust."""
@@ -31,6 +38,11 @@ class RecordedAnalysis:
         if not status.complete:
             out.append(f'partial result: the file was cut short ({status.cut_short}); '
                        f'the run up to t = {t:g} s ({status.states - 1} steps) was recovered')
+        if self.unfinished:
+            why = f': {status.run_message}' if status.run_message not in (None, '', status.run_state) else ''
+            out.append(f'partial result: the run did not finish (the simulator\'s last status was '
+                       f'{status.run_state!r}{why}); the run up to t = {t:g} s ({status.states - 1} steps) '
+                       f'was recovered')
         if status.states_dropped:
             out.append(f'{status.states_dropped} states lack some state message and are left out')
         if status.thrust_missing:

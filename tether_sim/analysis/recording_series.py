@@ -22,6 +22,7 @@ from geometry_msgs.msg import WrenchStamped
 from tether_msgs_py import parts, topics
 from tether_msgs_py.conversions import state_types
 from tether_msgs_py.description import Description
+from tether_msgs_py.lockstep import status_of
 from tether_msgs_py.run_series import RunSeries, applied_topics
 from tether_sim.core.series import FormationSeries
 from tether_sim.recording.metadata import METADATA_NAME, scenario_from_metadata
@@ -44,6 +45,8 @@ class RecordingStatus:
     states: int              # complete states rebuilt (rows of the series; steps + 1)
     states_dropped: int      # stamps with some state message missing (never in a whole file)
     thrust_missing: int      # formation rows before the last without thrust_applied: taken as 0
+    run_state: str | None = None     # the simulator's last recorded status (finished, failed, running, ...)
+    run_message: str | None = None   # its text, e.g. why the run failed
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -71,10 +74,13 @@ class _Collector:
         self.description: Description | None = None
         self.run: RunSeries | None = None
         self.waiting: list[RecordedMessage] = []   # read before the description
+        self.final_status: dict | None = None       # the simulator's last status message
 
     def add(self, message: RecordedMessage) -> None:
         try:
-            if message.topic == topics.DESCRIPTION:
+            if message.topic == topics.STATUS:
+                self.final_status = status_of(self.reader.decode(message))
+            elif message.topic == topics.DESCRIPTION:
                 if self.description is None:   # one run per file; a later one is not ours
                     self._start(Description.from_msg(self.reader.decode(message)))
             elif self.description is None:
@@ -131,8 +137,10 @@ def read_recording(path: str | os.PathLike) -> RecordedRun:
     if run.last is None:
         raise NotARunRecordingError(f'{path}: holds no complete step of the run'
                                     + (f' (cut short: {read.cut_short})' if read.cut_short else ''))
+    final = collector.final_status or {}
     status = RecordingStatus(read.complete, read.cut_short, read.messages, read.chunks,
-                             run.steps_received, run.assembler.dropped, run.thrust_missing)
+                             run.steps_received, run.assembler.dropped, run.thrust_missing,
+                             final.get('state'), final.get('message'))
     return RecordedRun(path, description, _scenario(path, description, metadata), status, run)
 
 

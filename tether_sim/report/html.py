@@ -41,7 +41,8 @@ def _notes(analysis: RecordedAnalysis) -> str:
     if not notes:
         return ''
     cls = 'partial' if analysis.partial else 'notes'
-    head = '<p>PARTIAL RESULT: this recording was cut short.</p>' if analysis.partial else ''
+    what = 'the recording was cut short' if not analysis.run.status.complete else 'the run did not finish'
+    head = f'<p>PARTIAL RESULT: {what}.</p>' if analysis.partial else ''
     items = ''.join(f'<li>{escape(n)}</li>' for n in notes)
     return f'<div class="{cls}" id="notes">{head}<ul>{items}</ul></div>'
 
