@@ -6,8 +6,8 @@ the recording's log times (before the first message of each new time), so nodes 
 use_sim_time run against the recording; a recorded /clock channel is therefore not replayed a
 second time. ``rate`` scales wall time: 2.0 plays twice as fast as the sim time advances.
 
-A cut-short file replays what it holds and says so; a foreign or damaged file raises a
-:class:`tether_sim.recording.reader.RecordingError` naming it.
+A cut-short file replays what it holds and says so (exit 4, as `tether analyze`); a foreign or
+damaged file raises a :class:`tether_sim.recording.reader.RecordingError` naming it (exit 1).
 """
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 
+from tether_sim.cli import EXIT_PARTIAL
 from tether_sim.recording import msg_definitions, qos_yaml
 from tether_sim.recording.reader import ReadStatus, RecordingError, RecordingReader
 from tether_sim.replay_args import add_arguments
@@ -143,7 +144,9 @@ def run_command(options) -> int:
     if result.status.cut_short:
         print(f'replay: partial: the file was cut short ({result.status.cut_short})',
               file=sys.stderr)
-    return 130 if result.interrupted else 0
+    if result.interrupted:
+        return 130
+    return EXIT_PARTIAL if result.status.cut_short else 0
 
 
 if __name__ == '__main__':
