@@ -21,7 +21,8 @@ from node_suite import importable_test_modules  # noqa: F401
 from ros_helpers import session_domain_id
 from tether_sim import cli
 from tether_sim.launch import Launch
-from tether_sim.recording.reader import summarize
+from tether_sim.analysis.recording_series import read_recording
+from tether_sim.recording.reader import RecordingError
 from tether_sim.scenario import load_scenario
 
 pytestmark = pytest.mark.timeout(120)
@@ -52,6 +53,14 @@ def run_launch(tmp_path, inject=None, **kwargs):
     if inject is not None:
         threading.Thread(target=inject, args=(launch,), daemon=True).start()
     return launch, launch.run()
+
+
+def holds_steps(path) -> bool:
+    """Whether the recording so far already holds complete steps of the run (something to recover)."""
+    try:
+        return read_recording(path).status.states > 1
+    except (RecordingError, OSError):
+        return False
 
 
 def kill_when_under_way(name: str, also=lambda: True):
@@ -112,9 +121,8 @@ def test_controller_or_monitor_killed(capsys, tmp_path, name):
 
 
 def test_recorder_killed_leaves_a_recoverable_file(capsys, tmp_path):
-    output = tmp_path / 'run.mcap'   # killed once a chunk of steps is on disk (before: nothing to recover)
-    launch, result = run_launch(tmp_path, kill_when_under_way(
-        'recorder', lambda: output.exists() and summarize(output).status.chunks >= 1))
+    # Killed once steps are on disk: before that the file holds nothing to recover.
+    launch, result = run_launch(tmp_path, kill_when_under_way('recorder', lambda: holds_steps(tmp_path / 'run.mcap')))
     err = capsys.readouterr().err
     assert_failed_cleanly(launch, result, err, 'recorder', 'was killed by SIGKILL')
     assert_partial_recording(capsys, tmp_path, 'the file was cut short')

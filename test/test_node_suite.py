@@ -74,4 +74,4 @@ def test_launch_stops_every_node_on_signal(ros_processes, signum):
     time.sleep(2.0)
     proc.proc.send_signal(signum)      # the launcher only, as a terminal's Ctrl-C would be
     assert proc.wait(timeout=60) == 130
-    proc.wait_for_line('interrupted: stopping every node')
+    proc.wait_for_line(f'interrupted by {signal.Signals(signum).name}: stopping every node')
