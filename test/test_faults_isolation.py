@@ -1,17 +1,28 @@
 """Isolation (issue 8, item 5): launches running at the same time on one machine each claim a
 ROS domain of their own, so they never see each other's traffic."""
 import json
+import os
 import re
+import signal
 import sys
 
 import pytest
 
+from recording_procs import wait_until
 from tether_sim.launch import DomainBusy, claim_domain_id
 from tether_sim.runner import run
 from tether_sim.scenario import load_scenario
 
 pytestmark = pytest.mark.timeout(120)
 POOL = '186-199'   # kept clear of other test sessions' domains
+
+
+def group_alive(pgid: int) -> bool:
+    try:
+        os.killpg(pgid, 0)
+    except ProcessLookupError:
+        return False
+    return True
 
 
 def test_a_claimed_domain_id_is_never_handed_out_twice(monkeypatch):
@@ -47,3 +58,24 @@ def test_two_concurrent_launches_give_their_own_in_process_results(ros_processes
         assert summary['steps'] == local.series.size - 1
         assert summary['metrics'] == json.loads(json.dumps(local.metrics))
         assert not re.search('Traceback|error', procs[k].output)
+
+
+def test_nodes_of_a_launcher_killed_hard_keep_its_domain_claimed(ros_processes, monkeypatch):
+    ros_processes.env.pop('TETHER_DOMAIN_ID', None)
+    ros_processes.env['TETHER_DOMAIN_IDS'] = POOL
+    proc = ros_processes.start('launch', sys.executable, '-m', 'tether_sim.cli', 'launch', 'half_spring_lp40')
+    domain = int(proc.wait_for_line(r'on ROS domain (\d+)').group(1))
+    pids = [int(p) for p in re.findall(r'\(pid (\d+)\)', proc.wait_for_line('launch: started .*').group(0))]
+    proc.proc.send_signal(signal.SIGKILL)              # no supervisor left: its nodes run on, orphaned
+    proc.wait()
+    monkeypatch.setenv('TETHER_DOMAIN_ID', str(domain))
+    try:
+        with pytest.raises(DomainBusy):                # a new launch cannot land among them
+            claim_domain_id()
+    finally:
+        for pid in pids:
+            os.killpg(pid, signal.SIGKILL)
+    for pid in pids:
+        wait_until(lambda: not group_alive(pid), f'node group {pid} to end')
+    _, lock = claim_domain_id()
+    lock.close()

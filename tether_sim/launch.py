@@ -8,7 +8,9 @@ node that dies is named with why (its error lines), the rest are stopped (SIGINT
 then SIGKILL to each process group), and the exit status is non-zero.
 
 The domain id is claimed with an exclusive lock on a file per id (``domain_lock_path``), held
-for the whole launch, so concurrent launches on one machine never share a domain.
+for the whole launch, so concurrent launches on one machine never share a domain. Every node
+inherits the locked descriptor, so the id stays claimed while any of them lives, even if the
+launcher itself is killed.
 """
 from __future__ import annotations
 
@@ -172,7 +174,7 @@ class Launch:
                 f'scenario:={self.scenario_file}', *ros_args]
         with open(log, 'w') as out:
             proc = subprocess.Popen(argv, env=self.env, stdout=out, stderr=subprocess.STDOUT,
-                                    start_new_session=True)
+                                    start_new_session=True, pass_fds=(self._domain_lock.fileno(),))
         node = Node(name, proc, log)
         self.nodes[name] = node
         return node
