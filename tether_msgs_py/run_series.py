@@ -65,10 +65,9 @@ class RunSeries:
 
     @property
     def thrust_missing(self) -> int:
-        """Formation rows before the last with no applied-thrust message (taken as zero)."""
-        if not self.formation or self.series is None:
-            return 0
-        return sum(ns not in self._applied for ns, row in self._row.items() if row < self.series.size - 1)
+        """Rows before the last with no applied thrust or torque message (taken as zero)."""
+        stamps = [seconds_to_ns(s.t) for s in self._rigid] if not self.formation else list(self._row)
+        return sum(ns not in self._applied for ns in stamps[:-1])
 
     def rigid_states(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """t (S,), model states (S, 6 or 9) as the core integrates them, applied torque (S, 3)."""

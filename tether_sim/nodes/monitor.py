@@ -67,8 +67,13 @@ class Monitor:
     def run(self) -> int:
         self.listener.run()
         final = self.listener.final_status
-        done = lambda: self.run_series is not None and self.run_series.last is not None and \
-            self.run_series.last.step >= int(final['step'])   # noqa: E731
+
+        def done() -> bool:
+            # The last step's state can overtake the thrust applied over the step before it
+            # (DDS orders each topic, not across topics): wait for both.
+            r = self.run_series
+            return r is not None and r.last is not None and r.last.step >= int(final['step']) \
+                and r.thrust_missing == 0
         complete = self.listener.waiter.spin_until(done, FINAL_WAIT_S)
         if self.run_series is None or self.run_series.last is None:
             print('error: monitor: the run ended before any step arrived', file=sys.stderr, flush=True)
@@ -76,7 +81,8 @@ class Monitor:
         summary = self.metrics.summary(self.run_series)
         summary['simulator'] = {'state': final['state'], 'message': final.get('message', '')}
         if not complete:
-            summary['incomplete'] = f'last step received {self.run_series.last.step} of {final["step"]}'
+            summary['incomplete'] = (f'last step received {self.run_series.last.step} of {final["step"]}, '
+                                     f'{self.run_series.thrust_missing} applied-thrust messages missing')
         self._publish(self.run_series.last.t, summary['metrics'])
         self.counter.declare()
         self.counter.publisher.wait_for_all_acked(Duration(seconds=2.0))
