@@ -23,6 +23,23 @@ _GL_NODES = 0.5 + 0.5 * np.sqrt(0.6) * np.array([-1.0, 0.0, 1.0])
 _GL_WEIGHTS = np.array([5.0, 8.0, 5.0]) / 18.0
 
 
+def hold_nodes(hold_s: float) -> tuple[np.ndarray, np.ndarray]:
+    """Times into the hold and weights that average a smooth quantity over it (just t = 0 without a hold)."""
+    if hold_s <= 0.0:
+        return np.zeros(1), np.ones(1)
+    return hold_s * _GL_NODES, _GL_WEIGHTS
+
+
+def thruster_torque_body(A: float, C: float, mu: float, nu_dot: float, euler: np.ndarray, psi_dot: float,
+                         position: np.ndarray) -> np.ndarray:
+    """M_thrusters = M_req (eq 6.14) - M_gg (eq 4.31), body axes, for the CoM at inertial ``position``."""
+    _, theta, psi = euler
+    m_req = required_torque_body(A, C, nu_dot, theta, psi, psi_dot)
+    X, Y, Z = dcm_bi(euler) @ position   # eq 4.30
+    m_gg = gg.torque_body(mu, float(np.linalg.norm(position)), A, C, X, Y, Z)
+    return np.subtract(m_req, m_gg)
+
+
 @dataclass(frozen=True)
 class PrecessionTorqueLaw:
     """Body-frame thruster torque for precession at orbit rate, for a plant with gravity gradient on.
@@ -38,21 +55,12 @@ class PrecessionTorqueLaw:
     orbit: CircularOrbit
     hold_s: float = 0.0
 
-    def _ideal_torque(self, t: float, euler: np.ndarray, psi_dot: float) -> np.ndarray:
-        """M_req (eq 6.14) - M_gg (eq 4.31) at attitude ``euler`` and time t."""
-        _, theta, psi = euler
-        m_req = required_torque_body(self.A, self.C, self.orbit.mean_motion, theta, psi, psi_dot)
-        X, Y, Z = dcm_bi(euler) @ self.orbit.position(t)   # eq 4.30
-        m_gg = gg.torque_body(self.orbit.mu_m3_s2, self.orbit.radius_m, self.A, self.C, X, Y, Z)
-        return np.subtract(m_req, m_gg)
-
     def torque(self, snapshot: RigidBodySnapshot) -> np.ndarray:
         rates = np.array(euler_rates(snapshot.euler_313[1], snapshot.euler_313[2], *snapshot.omega_body))
-        if self.hold_s <= 0.0:
-            return self._ideal_torque(snapshot.t, snapshot.euler_313, rates[2])
-        taus = self.hold_s * _GL_NODES
-        return sum(w * self._ideal_torque(snapshot.t + tau, snapshot.euler_313 + rates * tau, rates[2])
-                   for w, tau in zip(_GL_WEIGHTS, taus))
+        o = self.orbit
+        return sum(w * thruster_torque_body(self.A, self.C, o.mu_m3_s2, o.mean_motion, snapshot.euler_313 + rates * tau,
+                                            rates[2], o.position(snapshot.t + tau))
+                   for tau, w in zip(*hold_nodes(self.hold_s)))
 
     def command(self, snapshot: RigidBodySnapshot) -> Command:
         return Command(torque=self.torque(snapshot))

@@ -7,6 +7,7 @@ import numpy as np
 
 from .frames import orbit_frame, strobo_from_orbit, to_frame
 from .series import FormationSeries
+from .snapshot import FormationSnapshot
 
 METRIC_NAMES = ('delta_v_total_m_s', 'thruster_firings', 'tether_length_min_m', 'tether_length_max_m',
                 'tether_breathing_m', 'radial_breathing_m', 'slack_events', 'strobo_out_of_plane_max_m',
@@ -14,17 +15,20 @@ METRIC_NAMES = ('delta_v_total_m_s', 'thruster_firings', 'tether_length_min_m', 
                 'slack_fraction_late', 'unstretched_length_final_m')
 
 
-def relative_motion(s: FormationSeries):
-    """CoM (eqs 5.83-5.84) and body positions/velocities relative to it (eqs 5.63-5.64)."""
+def relative_motion(s: FormationSeries | FormationSnapshot):
+    """CoM (eqs 5.83-5.84) and body positions/velocities relative to it (eqs 5.63-5.64).
+
+    ``s`` is a FormationSeries (rows of (N, 3)) or a FormationSnapshot (one (N, 3)).
+    """
     w = s.masses / s.masses.sum()
-    r_com = np.einsum('n,snk->sk', w, s.position)
-    v_com = np.einsum('n,snk->sk', w, s.velocity)
-    return r_com, v_com, s.position - r_com[:, None], s.velocity - v_com[:, None]
+    r_com = np.einsum('n,...nk->...k', w, s.position)
+    v_com = np.einsum('n,...nk->...k', w, s.velocity)
+    return r_com, v_com, s.position - r_com[..., None, :], s.velocity - v_com[..., None, :]
 
 
-def local_angular_momentum(s: FormationSeries, r, v) -> np.ndarray:
-    """h = sum_i r_i x m_i v_i (eq 5.65), inertial, (S, 3)."""
-    return np.einsum('n,snk->sk', s.masses, np.cross(r, v))
+def local_angular_momentum(s: FormationSeries | FormationSnapshot, r, v) -> np.ndarray:
+    """h = sum_i r_i x m_i v_i (eq 5.65), inertial, (S, 3) (or (3,) for a snapshot)."""
+    return np.einsum('n,...nk->...k', s.masses, np.cross(r, v))
 
 
 def orbit_and_strobo(s: FormationSeries, cone_angle: float):

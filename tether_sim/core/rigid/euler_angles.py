@@ -28,6 +28,12 @@ def dcm_bi(euler: np.ndarray) -> np.ndarray:
     ], axis=-2)
 
 
+def euler_313(c_bi: np.ndarray) -> np.ndarray:
+    """(phi, theta, psi) of a direction cosine matrix C^bi: the inverse of :func:`dcm_bi` for 0 < theta < pi."""
+    return np.array([math.atan2(c_bi[2, 0], -c_bi[2, 1]), math.acos(max(-1.0, min(1.0, c_bi[2, 2]))),
+                     math.atan2(c_bi[0, 2], c_bi[1, 2])])
+
+
 def body_rates(euler: np.ndarray, euler_rates: np.ndarray) -> np.ndarray:
     """Body-frame inertial angular velocity from Euler angle rates, eq 4.28 (omega = K eps_dot, 4.34)."""
     _, theta, psi = euler
