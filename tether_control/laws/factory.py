@@ -15,14 +15,14 @@ def build_law(entry: dict, scenario: Scenario):
         return ConstantTension(scenario['control']['dt_s'], entry['tension_threshold_n'],
                                entry['reel_in_rate_m_s'], entry['reel_out_rate_m_s'])
     if law == 'precession_torque':
+        hold = scenario['control']['dt_s'] if entry['hold_averaged'] else 0.0
+        if scenario['model'] == 'formation':
+            from .precession_formation import FormationPrecessionTorque
+            return FormationPrecessionTorque(hold_s=hold)
         from tether_sim.core.rigid.config import params_from_config
 
         from .precession_torque import PrecessionTorqueLaw
-        if scenario['model'] == 'formation':
-            raise ValueError('precession_torque acts on the rigid-body models; the formation version '
-                             '(equivalent forces on the bodies) is not built yet')
         p = params_from_config(scenario.data)
-        hold = scenario['control']['dt_s'] if entry['hold_averaged'] else 0.0
         return PrecessionTorqueLaw(p.body.A, p.body.C, p.orbit, hold_s=hold)
     if law == 'programmed_reels':
         from tether_sim.profiles import reel_profile

@@ -13,6 +13,8 @@ from tether_sim.nodes.scenario_param import declare_scenario
 
 OUTPUTS = {'thruster_half_spring': (cv.THRUST,), 'programmed_reels': (cv.REELS,),
            'constant_tension': (cv.REELS,), 'precession_torque': (cv.TORQUE,)}
+# precession_torque torques the rigid body, but pushes a formation's bodies (equivalent forces).
+FORMATION_OUTPUTS = OUTPUTS | {'precession_torque': (cv.THRUST,)}
 
 
 class Controller:
@@ -23,7 +25,8 @@ class Controller:
         if not entries:
             raise SystemExit(f'{law_name}: scenario {scenario.name} has no {law_name} controller '
                              f'(control.controllers: {[e["law"] for e in scenario["control"]["controllers"]]})')
-        self.loop = ControllerLoop(self.node, build_law(entries[0], scenario), OUTPUTS[law_name])
+        outputs = FORMATION_OUTPUTS if scenario['model'] == 'formation' else OUTPUTS
+        self.loop = ControllerLoop(self.node, build_law(entries[0], scenario), outputs[law_name])
 
     def run(self) -> int:
         return self.loop.run()
