@@ -2,7 +2,7 @@
 
 The thrusters supply M_thrusters = M_req - M_gg: the torque precession needs (eq 6.14) less what
 gravity gradient already gives (eq 4.31). This is the rigid-body law, a torque in body axes; the
-formation version (the same torque as forces on the ring bodies) is still to come.
+formation version (precession_formation.py) applies the same torque as forces on the bodies.
 """
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Precession torque on the rigid body (section 6.3) as a lockstep controller node."""
+"""Precession torque (section 6.3) as a lockstep controller node: a torque on the rigid body, thrust on a formation."""
 import sys
 
 from tether_control.nodes.controller import run_controller

@@ -171,8 +171,10 @@ CONTROLLERS = {
     'precession_torque': {
         'law': Field('str', choices=LAWS),
         'disk_radius_m': Field('number', 5774.0, 'radius at which the thrusters act, for delta-V by '
-                               'eq 6.16 (section 6.3.4: 5.774 km)', 'm', minimum=0.0, exclusive_minimum=True),
-        'disk_mass_kg': Field('number', 600.0, 'mass the thrusters push, for eq 6.16 (three 200 kg bodies)',
+                               'eq 6.16 (section 6.3.4: 5.774 km); rigid body only, a formation books its '
+                               'applied impulses', 'm', minimum=0.0, exclusive_minimum=True),
+        'disk_mass_kg': Field('number', 600.0, 'mass the thrusters push, for eq 6.16 (three 200 kg bodies); '
+                              'rigid body only',
                               'kg', minimum=0.0, exclusive_minimum=True),
         'hold_averaged': Field('bool', True, 'command the ideal torque averaged over the hold '
                                '(a plain sample-and-hold lags half an interval and drifts)'),
