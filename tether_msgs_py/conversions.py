@@ -123,7 +123,7 @@ def rotor_names(n: int) -> list[str]:
 
 def rigid_body_messages(snap: RigidBodySnapshot, out: dict | None = None) -> dict:
     """Odometry (position and twist.linear in eci, orientation = body -> eci, twist.angular =
-    omega in body axes), 3-1-3 angles wrt the orbit frame, H in eci, rotor rates."""
+    omega in body axes), 3-1-3 angles of the body wrt eci (eq 4.28), H in eci, rotor rates."""
     if out is None:
         out = {topics.RIGID_ODOM: Odometry(), topics.RIGID_EULER_313: Vector3Stamped(),
                topics.RIGID_ANGULAR_MOMENTUM: Vector3Stamped(),
@@ -134,7 +134,7 @@ def rigid_body_messages(snap: RigidBodySnapshot, out: dict | None = None) -> dic
     _vector3(out[topics.RIGID_ANGULAR_MOMENTUM].vector, snap.angular_momentum)
     out[topics.RIGID_ROTORS].velocity = np.asarray(snap.rotor_rates, dtype=float)
     stamp_headers(out.values(), snap.t, topics.FRAME_ECI)
-    out[topics.RIGID_EULER_313].header.frame_id = 'orbit'
+    out[topics.RIGID_EULER_313].header.frame_id = topics.FRAME_ECI
     out[topics.RIGID_ROTORS].header.frame_id = topics.FRAME_RIGID_BODY
     return out
 
