@@ -45,14 +45,18 @@ def _after_midpoint(t: np.ndarray) -> np.ndarray:
     return t >= 0.5 * t[-1]
 
 
-def _drift_per_orbit(t: np.ndarray, y: np.ndarray, n: float) -> np.ndarray:
-    """Secular rate of y (S, k) with the orbit-rate oscillation fitted out, per orbit 2 pi / n.
+def _drift_per_orbit(t: np.ndarray, y: np.ndarray, n: float, spin: float) -> np.ndarray:
+    """Secular rate of y (S, k) with the periodic motion fitted out, per orbit 2 pi / n.
 
     Free relative motion near a circular orbit is a bias, a drift and harmonics of n
-    (Hill / Clohessy-Wiltshire); the least-squares fit keeps the drift term.
+    (Hill / Clohessy-Wiltshire); a formation held together also turns at its own spin rate
+    in the orbit frame, so that harmonic is fitted out too. The least-squares fit keeps the
+    drift term.
     """
-    basis = np.stack([np.ones_like(t), t, np.cos(n * t), np.sin(n * t)], axis=1)
-    coef, *_ = np.linalg.lstsq(basis, y, rcond=None)
+    columns = [np.ones_like(t), t, np.cos(n * t), np.sin(n * t)]
+    if abs(abs(spin) - n) > 0.05 * n:   # closer than that, a few orbits cannot tell the two apart
+        columns += [np.cos(spin * t), np.sin(spin * t)]
+    coef, *_ = np.linalg.lstsq(np.stack(columns, axis=1), y, rcond=None)
     return coef[1] * 2.0 * np.pi / n
 
 
@@ -90,7 +94,7 @@ def compute(s: FormationSeries, cone_angle: float, nu_dot: float, control_dt: fl
         'slack_events': int((slack[1:] & ~slack[:-1]).sum()),
         'strobo_out_of_plane_max_m': float(np.abs(r_s[..., 2]).max()),
         'spin_axis_drift_max_deg': float(np.degrees(np.arccos(cosang)).max()),
-        'in_track_drift_m_per_orbit': [float(x) for x in _drift_per_orbit(t, r_e[:, :, 1], nu_dot)],
+        'in_track_drift_m_per_orbit': [float(x) for x in _drift_per_orbit(t, r_e[:, :, 1], nu_dot, spin_rate)],
         'spin_rate_ratio': float(spin_rate / nu_dot),
         'slack_fraction_late': float(slack[late].mean()) if has_tethers else None,
         'unstretched_length_final_m': [float(x) for x in s.unstretched_length[-1]],
