@@ -3,6 +3,7 @@ puts it (the contract's conversions, real CDR from rclpy's serializer) and writt
 recorder writes it (RecordingWriter, metadata record, latched description, /clock per step).
 """
 import pytest
+from mcap.reader import make_reader
 from rclpy.serialization import serialize_message
 from rosgraph_msgs.msg import Clock
 
@@ -121,4 +122,16 @@ def cut(path, keep: int, name='cut.mcap'):
     data = path.read_bytes()
     out = path.with_name(name)
     out.write_bytes(data[:keep])
+    return out
+
+
+def damaged(path, out_dir):
+    """A copy of ``path`` with 8 bytes flipped in the middle of its fourth chunk (CRC fails)."""
+    with open(path, 'rb') as f:
+        chunk = make_reader(f).get_summary().chunk_indexes[3]
+    at = chunk.chunk_start_offset + chunk.chunk_length // 2
+    data = bytearray(path.read_bytes())
+    data[at:at + 8] = bytes(b ^ 0xFF for b in data[at:at + 8])
+    out = out_dir / 'corrupt.mcap'
+    out.write_bytes(bytes(data))
     return out

@@ -4,12 +4,11 @@ import json
 
 import numpy as np
 import pytest
-from mcap.reader import make_reader
 from mcap.writer import Writer
 from rclpy.serialization import serialize_message
 from std_msgs.msg import String
 
-from recorded_runs import cut, formation_recording, rigid_recording, type_name  # noqa: F401
+from recorded_runs import cut, damaged, formation_recording, rigid_recording, type_name  # noqa: F401
 from test_recording_format import write_sample
 from tether_sim import cli
 from tether_sim.analysis.recording_series import read_recording, series_from_mcap
@@ -96,19 +95,9 @@ def test_file_missing_only_its_summary_has_every_step_and_is_still_flagged(capsy
     assert got['metrics'] == json.loads(json.dumps(result.metrics))
 
 
-def _middle_of_a_chunk(path) -> int:
-    with open(path, 'rb') as f:
-        chunk = make_reader(f).get_summary().chunk_indexes[3]
-    return chunk.chunk_start_offset + chunk.chunk_length // 2
-
-
 def test_corrupt_file_is_a_clear_error(capsys, formation_recording, tmp_path):
     _, path = formation_recording
-    data = bytearray(path.read_bytes())
-    at = _middle_of_a_chunk(path)
-    data[at:at + 8] = bytes(b ^ 0xFF for b in data[at:at + 8])
-    bad = tmp_path / 'corrupt.mcap'
-    bad.write_bytes(bytes(data))
+    bad = damaged(path, tmp_path)
     code, out, err = analyze(capsys, bad)
     assert code == cli.EXIT_BAD_FILE == 2 and out == ''
     assert err.startswith(f'error: {bad}: damaged chunk') and 'Traceback' not in err

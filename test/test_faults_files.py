@@ -5,8 +5,7 @@ import sys
 
 import pytest
 
-from recorded_runs import cut, formation_recording  # noqa: F401
-from test_analyze import _middle_of_a_chunk
+from recorded_runs import cut, damaged, formation_recording  # noqa: F401
 
 pytestmark = pytest.mark.timeout(120)
 
@@ -27,10 +26,6 @@ def test_cut_short_recording_replays_what_it_holds_and_says_it_is_partial(ros_pr
 
 def test_damaged_recording_is_a_clear_error(ros_processes, formation_recording, tmp_path):
     _, path = formation_recording
-    data = bytearray(path.read_bytes())
-    at = _middle_of_a_chunk(path)
-    data[at:at + 8] = bytes(b ^ 0xFF for b in data[at:at + 8])
-    bad = tmp_path / 'corrupt.mcap'
-    bad.write_bytes(bytes(data))
+    bad = damaged(path, tmp_path)
     code, out = replay(ros_processes, bad)
     assert code == 1 and f'replay: {bad}: damaged chunk' in out and 'Traceback' not in out
