@@ -22,19 +22,23 @@ import time
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.signals import SignalHandlerOptions
 
 from tether_sim.nodes import published_counts
+from tether_sim.nodes.runtime import Waiter
 from tether_sim.recording import msg_definitions, qos_yaml
 from tether_sim.recording.metadata import METADATA_NAME, recording_metadata
 from tether_sim.recording.writer import DEFAULT_CHUNK_SIZE, RecordingWriter
 
 DISCOVERY_PERIOD_S = 0.1  # wall seconds between graph polls
 _IDLE_SPINS_TO_DRAIN = 3
+# Wall seconds between wakes: each wake takes every message queued on every topic (the Waiter),
+# so the recorder keeps up with the lockstep loop instead of taking one message per spin.
+BATCH_S = 0.01
 
 
 def request_qos(endpoints) -> QoSProfile:
@@ -148,12 +152,12 @@ class Recorder(Node):
             except OSError as exc:
                 self._fail(exc)
 
-    def drain(self, executor) -> None:
+    def drain(self, waiter: Waiter) -> None:
         """Take what has already arrived; done after a few spins that recorded nothing."""
         idle = 0
         while idle < _IDLE_SPINS_TO_DRAIN and self.failure is None:
             before = self.messages_recorded
-            executor.spin_once(timeout_sec=0.05)
+            waiter.spin_once(0.05)
             idle = idle + 1 if self.messages_recorded == before else 0
 
     def finish(self) -> dict:
@@ -231,14 +235,14 @@ def main(args=None) -> int:
         except (ValueError, OSError) as exc:
             print(f'recorder: {exc}', file=sys.stderr)
             return 2
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
+        waiter = Waiter(node)
         try:
             node.get_logger().info(f'recording every topic to {node.output}')
             while not stop.requested and node.failure is None:
-                executor.spin_once(timeout_sec=0.05)
+                waiter.spin_once(0.05)
                 node.housekeeping()
-            node.drain(executor)
+                time.sleep(BATCH_S)
+            node.drain(waiter)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass
         finally:
