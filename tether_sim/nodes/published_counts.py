@@ -9,10 +9,17 @@ reliable and transient-local, so a recorder that joins late still receives the l
 """
 from __future__ import annotations
 
+import time
 from collections import Counter
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+from tether_msgs_py.lockstep import LockstepError
+
+RCLError = _rclpy.RCLError
+BLOCKED_LIMIT_S = 30.0
 
 TOPIC = '/recorder/published_counts'
 QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -22,19 +29,38 @@ QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
 class PublishedCounter:
     def __init__(self, node):
         self._node = node
-        self._counts: Counter[str] = Counter()
+        self._counts: Counter = Counter()   # by publisher: its topic_name is a call into rcl
         self._publisher = node.create_publisher(DiagnosticArray, TOPIC, QOS)
 
     def publish(self, publisher, message) -> None:
-        """Publish ``message`` and count it against the publisher's topic."""
-        publisher.publish(message)
-        self._counts[publisher.topic_name] += 1
+        """Publish ``message`` and count it against the publisher's topic.
+
+        A reliable write fails once Fast DDS has blocked ``max_blocking_time`` (100 ms) on a
+        history full of samples some subscriber has not acknowledged, i.e. a reader that does
+        not keep up (a recorder on a busy machine). Trying again is the backpressure that keeps
+        every reader lossless: the run slows to the slowest reader's pace, up to BLOCKED_LIMIT_S.
+        """
+        blocked_since = None
+        while True:
+            try:
+                publisher.publish(message)
+                break
+            except RCLError:
+                if not self._node.context.ok():
+                    raise
+                now = time.monotonic()
+                blocked_since = blocked_since or now
+                if now - blocked_since > BLOCKED_LIMIT_S:
+                    raise LockstepError(f'publishing on {publisher.topic_name} blocked for {BLOCKED_LIMIT_S} s: '
+                                        f'a reliable subscriber has stopped taking messages') from None
+        self._counts[publisher] += 1
 
     def declare(self) -> None:
         status = DiagnosticStatus(
             level=DiagnosticStatus.OK, name=self._node.get_fully_qualified_name(),
             message='published message counts',
-            values=[KeyValue(key=topic, value=str(n)) for topic, n in sorted(self._counts.items())])
+            values=[KeyValue(key=topic, value=str(n)) for topic, n in sorted(
+                (p.topic_name, n) for p, n in self._counts.items())])
         array = DiagnosticArray(status=[status])
         array.header.stamp = self._node.get_clock().now().to_msg()
         self._publisher.publish(array)
