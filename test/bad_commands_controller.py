@@ -106,7 +106,7 @@ class BadCommandsController:
         self.node = make_node(NAME, use_sim_time=True)
         scenario = declare_scenario(self.node)
         entry = next(e for e in scenario['control']['controllers'] if e['law'] == NAME)
-        self.loop = BadCommandsLoop(self.node, build_law(entry, scenario), (cv.THRUST, cv.REELS))
+        self.loop = BadCommandsLoop(self.node, build_law(entry, scenario), (cv.BODY_THRUST, cv.REELS))
 
     def run(self) -> int:
         return self.loop.run()

@@ -5,6 +5,7 @@ recorder writes it (RecordingWriter, metadata record, latched description, /cloc
 import pytest
 from mcap.reader import make_reader
 from rclpy.serialization import serialize_message
+from geometry_msgs.msg import WrenchStamped
 from rosgraph_msgs.msg import Clock
 
 from tether_control.laws.factory import build_laws
@@ -48,6 +49,10 @@ class _Recording:
         self.write(topics.DESCRIPTION, description.to_msg(), 0.0, qos.LATCHED)
 
 
+def _wrenches(wire: dict) -> dict:
+    return conversions.as_messages(wire, dict.fromkeys(wire, WrenchStamped))
+
+
 def _row(series, k) -> FormationSnapshot:
     return FormationSnapshot(
         step=k, t=float(series.t[k]), body_names=series.body_names,
@@ -59,18 +64,21 @@ def _row(series, k) -> FormationSnapshot:
 
 
 def write_formation_recording(path, result, chunk_size=CHUNK_SIZE):
-    """``result`` of ``run_formation``: each row's state, and the thrust applied from it on
-    (not after the last row), stamped t_k. The description lands after step 0's state, as it
+    """``result`` of ``run_formation``: each row's state (with the thrust held over the
+    interval before it), and the thrust applied from it on (not after the last row), stamped t_k. The description lands after step 0's state, as it
     can when the recorder discovers the latched topic late."""
     series = result.series
     rec = _Recording(path, result.scenario, chunk_size)
     description = Description.of_formation(_row(series, 0), result.setup.control_dt,
                                            scenario=rec.data)
+    dt = result.setup.control_dt
     for k in range(series.size):
         snap = _row(series, k)
-        thrust = ({} if k == series.size - 1 else conversions.wrench_messages(
-            series.thrust[k], snap.t, description, topics.thrust_applied))
-        rec.step(snap.t, conversions.state_messages(snap), thrust)
+        thrust = ({} if k == series.size - 1 else _wrenches(conversions.wrench_wire(
+            series.thrust[k], snap.t, description, topics.thrust_applied)))
+        held, reel_rate = (None, None) if k == 0 else (
+            series.thrust[k - 1], (series.unstretched_length[k] - series.unstretched_length[k - 1]) / dt)
+        rec.step(snap.t, conversions.state_messages(snap, held, reel_rate), thrust)
         if k == 0:
             rec.describe(description)
     rec.writer.close()
@@ -91,7 +99,7 @@ def write_rigid_recording(path, scenario, chunk_size=CHUNK_SIZE):
             rec.step(snap.t, conversions.state_messages(snap), {})
             break
         sim.apply([law.command(snap) for law in laws])
-        applied = {topics.RIGID_TORQUE_APPLIED: conversions.torque_message(sim.torque, snap.t)}
+        applied = _wrenches({topics.RIGID_TORQUE_APPLIED: conversions.torque_wire(sim.torque, snap.t)})
         rec.step(snap.t, conversions.state_messages(snap), applied)
         snap = sim.advance()
     rec.writer.close()

@@ -1,4 +1,5 @@
-"""SnapshotAssembler: one snapshot per stamp, whatever order the parts arrive in."""
+"""SnapshotAssembler: one snapshot per stamp, whatever order the parts arrive in (the rigid
+body's four state topics; a formation's step is one message, its views are not parts)."""
 import random
 
 from tether_msgs_py import conversions as cv, topics
@@ -6,28 +7,37 @@ from tether_msgs_py.assembler import SnapshotAssembler
 from tether_msgs_py.description import Description
 from tether_msgs_py.parts import of_message
 from test_wire_contract import assert_same_snapshot
-from wire_fixtures import CONTROL_DT, formation_snapshot
+from wire_fixtures import CONTROL_DT, formation_snapshot, rigid_snapshot
+
+DESC = Description.of_rigid_body(rigid_snapshot(), CONTROL_DT)
 
 
 def parts(step):
-    msgs = cv.formation_messages(formation_snapshot(step, seed=step))
+    msgs = cv.state_messages(rigid_snapshot(step))
     return [(t, of_message(m)) for t, m in msgs.items()]
 
 
-def test_interleaved_steps_each_complete_once_on_their_last_part():
+def test_a_formation_step_completes_on_its_state_message_alone():
     desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
     asm = SnapshotAssembler(desc)
+    msgs = cv.state_messages(formation_snapshot(4, seed=4))
+    views = [t for t in msgs if t != topics.STATE]
+    assert all(asm.add(t, of_message(msgs[t])) is None for t in views) and asm.ignored == len(views)
+    assert_same_snapshot(asm.add(topics.STATE, of_message(msgs[topics.STATE])), formation_snapshot(4, seed=4))
+
+
+def test_interleaved_steps_each_complete_once_on_their_last_part():
+    asm = SnapshotAssembler(DESC)
     a, b = parts(1), parts(2)
-    stream = [a[0], b[0], a[1], b[1], b[2], a[2], a[3], b[3], b[4]]   # b completes first
+    stream = [a[0], b[0], a[1], b[1], b[2], a[2], b[3]]   # b completes first
     done = [s for s in (asm.add(t, m) for t, m in stream) if s is not None]
     assert [s.step for s in done] == [2]
-    assert asm.add(*a[4]) is None and asm.dropped == 1      # step 1 cannot complete after 2
-    assert_same_snapshot(done[0], formation_snapshot(2, seed=2))
+    assert asm.add(*a[3]) is None and asm.dropped == 1      # step 1 cannot complete after 2
+    assert_same_snapshot(done[0], rigid_snapshot(2))
 
 
 def test_shuffled_parts_per_step_yield_every_step_in_order():
-    desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
-    asm = SnapshotAssembler(desc)
+    asm = SnapshotAssembler(DESC)
     rng = random.Random(0)
     steps = []
     for k in range(20):
@@ -38,8 +48,7 @@ def test_shuffled_parts_per_step_yield_every_step_in_order():
 
 
 def test_foreign_topics_are_ignored_and_duplicates_do_not_complete_early():
-    desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
-    asm = SnapshotAssembler(desc)
+    asm = SnapshotAssembler(DESC)
     p = parts(3)
     assert asm.add(topics.MARKERS, p[0][1]) is None and asm.ignored == 1
     for t, m in p[:-1] + p[:-1]:

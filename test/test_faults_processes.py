@@ -104,7 +104,7 @@ def test_controller_that_hangs(capsys, tmp_path, monkeypatch, importable_test_mo
     err = capsys.readouterr().err
     # The simulator names the silent controller; the wedged process takes SIGKILL to stop.
     assert_failed_cleanly(launch, result, err, 'simulator', 'exited with 1')
-    assert re.search(r"no command from controller 'thruster_half_spring' on /formation/sat\d/thrust_command "
+    assert re.search(r"no command from controller 'thruster_half_spring' on /formation/thrust_command "
                      r"for step 50 \(t=5.0 s\) within 2.0 s", err)
     assert launch.nodes['thruster_half_spring'].proc.returncode == -signal.SIGKILL
     assert_partial_recording(capsys, tmp_path, "the run did not finish (the simulator's last status was "

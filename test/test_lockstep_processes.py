@@ -60,7 +60,7 @@ def test_killed_controller_stops_the_run_naming_controller_and_topic(ros_process
     controller.wait_for_line('CONTROLLER_DYING')
     assert sim.wait(30) == 1
     error = sim.wait_for_line(r"^error: lockstep: no command from controller 'toy_ctl' on (\S+) for step 40")
-    assert error.group(1) in ('/formation/sat1/thrust_command', '/formation/reels/command')
+    assert error.group(1) in ('/formation/thrust_command', '/formation/reels/command')
     assert '/formation/reels/command' in sim.output
 
 

@@ -32,7 +32,7 @@ def test_hand_started_controller_drives_the_run_and_killing_it_stops_the_simulat
     assert sim.alive() and ctl.alive()
     ctl.signal(signal.SIGKILL)
     assert sim.wait(timeout=30) == 1
-    sim.wait_for_line(r"no command from controller 'thruster_half_spring' on /formation/sat\d/thrust_command")
+    sim.wait_for_line(r"no command from controller 'thruster_half_spring' on /formation/thrust_command")
 
 
 def test_realtime_pacing_keeps_sim_time_with_wall_time():

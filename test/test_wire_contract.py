@@ -2,17 +2,18 @@
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 
 from tether_sim.core.snapshot import Command
-from tether_msgs_py import conversions as cv, parts, topics
+from tether_msgs_py import cdr, conversions as cv, parts, topics
 from tether_msgs_py.description import Description
 from tether_msgs_py.lockstep import FAILED, Manifest, status_message, status_of
 from tether_msgs_py.markers import SLACK, TAUT, formation_markers
 from tether_msgs_py.metrics import metric_messages, metrics_from_message, metrics_message
 from tether_msgs_py.stamps import (seconds_to_ns, stamp_ns, stamp_seconds, step_of, step_time,
                                    to_stamp)
-from wire_fixtures import CONTROL_DT, formation_snapshot, rigid_snapshot
+from wire_fixtures import CONTROL_DT, TETHERS as TETHER_NAMES, formation_snapshot, rigid_snapshot
 
 
 def assert_same_snapshot(a, b):
@@ -44,15 +45,15 @@ def received(msgs):
 def test_formation_snapshot_round_trips_exactly():
     snap = formation_snapshot()
     desc = Description.of_formation(snap, CONTROL_DT, controllers=('c1',))
-    got = received(cv.formation_messages(snap))
-    assert set(got) == set(cv.state_topics(desc))
+    got = received(cv.state_messages(snap))
+    assert set(got) == set(cv.state_types(desc))
     assert_same_snapshot(cv.snapshot_from_parts(desc, got), snap)
     assert cv.snapshot_from_parts(desc, got).tether_slack.tolist() == [True, False, False]
 
 
 def test_one_step_shares_one_stamp_and_frames_are_named():
     snap = formation_snapshot(step=12)
-    msgs = cv.formation_messages(snap)
+    msgs = cv.state_messages(snap)
     assert {stamp_ns(m.header.stamp) for m in msgs.values()} == {seconds_to_ns(snap.t)}
     odom = msgs[topics.odom('sat2')]
     assert (odom.header.frame_id, odom.child_frame_id) == ('eci', 'sat2')
@@ -60,23 +61,59 @@ def test_one_step_shares_one_stamp_and_frames_are_named():
     assert odom.twist.twist.linear.z == snap.velocity[1, 2]
 
 
-def test_refilled_messages_equal_fresh_ones():
-    a, b = formation_snapshot(1, seed=1), formation_snapshot(2, seed=2)
-    reused = cv.formation_messages(b, out=cv.formation_messages(a))
-    fresh = cv.formation_messages(b)
-    assert all(reused[t] == fresh[t] for t in fresh)
+def test_snapshot_message_carries_the_views_values_and_what_was_held():
+    snap = formation_snapshot(step=5)
+    held, rate = np.arange(9.0).reshape(3, 3) - 4.5, np.array([0.0, -1.0, 1e-3])
+    msgs = cv.state_messages(snap, held, rate)
+    state = msgs[topics.STATE]
+    assert tuple(state.name) == ('sat1/x', 'sat1/y', 'sat1/z', 'sat2/x', 'sat2/y', 'sat2/z', 'sat3/x', 'sat3/y',
+                                 'sat3/z', *TETHER_NAMES, *(f'{t}/reel' for t in TETHER_NAMES))
+    joint = dict(zip(state.name, zip(state.position, state.velocity, state.effort)))
+    odom = msgs[topics.odom('sat2')]
+    assert joint['sat2/y'] == (odom.pose.pose.position.y, odom.twist.twist.linear.y, held[1, 1])
+    tethers, reels = msgs[topics.TETHERS], msgs[topics.REELS_STATE]
+    assert joint['tether23'] == (tethers.position[1], tethers.velocity[1], tethers.effort[1])
+    assert joint['tether23/reel'] == (reels.position[1], rate[1], tethers.effort[1])
+    assert len({stamp_ns(m.header.stamp) for m in msgs.values()}) == 1
+
+
+def test_snapshot_message_without_history_holds_zeros():
+    state = cv.state_messages(formation_snapshot(step=0))[topics.STATE]
+    assert not any(state.effort[:9]) and not any(state.velocity[12:])
+
+
+@pytest.mark.parametrize('snap', [formation_snapshot(), rigid_snapshot(rotors=0), rigid_snapshot(rotors=3)],
+                         ids=['formation', 'rigid', 'rigid_rotors'])
+def test_written_bytes_are_what_rclpy_serializes(snap):
+    """The CDR the nodes publish is what rclpy makes of the same message, but for bytes CDR
+    leaves free: alignment padding (Fast CDR skips it unwritten, ours is zero) and the tail
+    rclpy adds after the last field (its size estimate reserves alignment an empty sequence
+    never takes)."""
+    desc = (Description.of_formation if snap.__class__.__name__ == 'FormationSnapshot'
+            else Description.of_rigid_body)(snap, CONTROL_DT)
+    outputs = cv.command_kinds(desc)
+    cmd = Command(thrust=np.ones((3, 3)) / 3, unstretched_length=np.full(3, 1e4 / 7), torque=np.ones(3) / 7)
+    wire = {**cv.state_wire(snap), **cv.command_wire(cmd, snap.t, desc, outputs),
+            '/clock': cdr.clock(seconds_to_ns(snap.t))}
+    types = {**cv.state_types(desc), **cv.command_types(desc, outputs), '/clock': Clock}
+    for topic, data in wire.items():
+        theirs = serialize_message(deserialize_message(data, types[topic]))
+        assert 0 <= len(theirs) - len(data) <= 16, topic
+        differ = [i for i, (a, b) in enumerate(zip(theirs, data)) if a != b]
+        assert all(data[i] == 0 for i in differ), topic
+    assert deserialize_message(wire['/clock'], Clock).clock == to_stamp(snap.t)
 
 
 def test_joint_state_in_another_order_is_reordered():
     snap = formation_snapshot()
     desc = Description.of_formation(snap, CONTROL_DT)
-    msgs = cv.formation_messages(snap)
-    tethers = msgs[topics.TETHERS]
-    perm = [2, 0, 1]
-    msgs[topics.TETHERS] = JointState(header=tethers.header, name=[tethers.name[i] for i in perm],
-                                      position=[tethers.position[i] for i in perm],
-                                      velocity=[tethers.velocity[i] for i in perm],
-                                      effort=[tethers.effort[i] for i in perm])
+    msgs = cv.state_messages(snap)
+    state = msgs[topics.STATE]
+    perm = list(reversed(range(len(state.name))))
+    msgs[topics.STATE] = JointState(header=state.header, name=[state.name[i] for i in perm],
+                                    position=[state.position[i] for i in perm],
+                                    velocity=[state.velocity[i] for i in perm],
+                                    effort=[state.effort[i] for i in perm])
     assert_same_snapshot(cv.formation_snapshot(desc, received(msgs)), snap)
 
 
@@ -85,12 +122,12 @@ def test_rigid_body_snapshot_round_trips_exactly(rotors):
     snap = rigid_snapshot(rotors=rotors)
     desc = Description.of_rigid_body(snap, CONTROL_DT)
     got = received(cv.state_messages(snap))
-    assert set(got) == set(cv.state_topics(desc))
+    assert set(got) == set(cv.state_types(desc))
     assert_same_snapshot(cv.snapshot_from_parts(desc, got), snap)
 
 
 def test_non_little_endian_cdr_is_refused_not_misread():
-    data = bytearray(serialize_message(cv.formation_messages(formation_snapshot())[topics.TETHERS]))
+    data = bytearray(serialize_message(cv.state_messages(formation_snapshot())[topics.TETHERS]))
     data[1] = 0   # CDR_BE
     with pytest.raises(ValueError, match='little-endian'):
         parts.decode(JointState, bytes(data))
@@ -109,12 +146,13 @@ def test_step_times_survive_stamps_exactly():
         assert step_of(stamp_ns(to_stamp(t)), CONTROL_DT) == k
 
 
-@pytest.mark.parametrize('outputs', [('thrust',), ('reels',), ('torque',), ('thrust', 'reels')])
+@pytest.mark.parametrize('outputs', [('thrust',), ('body_thrust',), ('reels',), ('torque',), ('thrust', 'reels'),
+                                     ('body_thrust', 'reels')])
 def test_commands_round_trip_exactly(outputs):
     snap = formation_snapshot()
     desc = Description.of_formation(snap, CONTROL_DT)
     rng = np.random.default_rng(3)
-    cmd = Command(thrust=rng.standard_normal((3, 3)) if 'thrust' in outputs else None,
+    cmd = Command(thrust=rng.standard_normal((3, 3)) if {'thrust', 'body_thrust'} & set(outputs) else None,
                   unstretched_length=rng.random(3) * 1e4 if 'reels' in outputs else None,
                   torque=rng.standard_normal(3) if 'torque' in outputs else None)
     got = received(cv.command_messages(cmd, snap.t, desc, outputs))
@@ -129,7 +167,7 @@ def test_commands_round_trip_exactly(outputs):
 def test_absent_command_parts_still_send_a_neutral_message():
     desc = Description.of_formation(formation_snapshot(), CONTROL_DT)
     msgs = cv.command_messages(Command(), 0.0, desc, ('thrust', 'reels'))
-    assert len(msgs) == 4
+    assert len(msgs) == 2
     back = cv.command_from_parts(desc, received(msgs))
     assert np.array_equal(back.thrust, np.zeros((3, 3))) and back.unstretched_length is None
 

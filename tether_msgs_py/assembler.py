@@ -2,20 +2,20 @@
 
 DDS orders messages per topic, not across topics, so one step's N Odometry and JointState
 arrive interleaved with neighbouring steps'. Parts are grouped by stamp; a stamp is complete
-when every ``state_topics`` entry has arrived for it. Completing stamp t drops the incomplete
+when every ``snapshot_topics`` entry has arrived for it. Completing stamp t drops the incomplete
 stamps before it (they can no longer complete in order) and counts them, so a receiver that
 falls behind loses old steps visibly instead of growing without bound.
 """
 from __future__ import annotations
 
-from tether_msgs_py.conversions import snapshot_from_parts, state_topics
+from tether_msgs_py.conversions import snapshot_from_parts, snapshot_topics
 from tether_msgs_py.description import Description
 
 
 class SnapshotAssembler:
     def __init__(self, description: Description):
         self.description = description
-        self.parts = frozenset(state_topics(description))
+        self.parts = frozenset(snapshot_topics(description))
         self._pending: dict[int, dict] = {}   # stamp ns -> {topic: part}
         self.dropped = 0                       # incomplete stamps given up
         self.ignored = 0                       # messages on topics that are no part of a step

@@ -7,8 +7,9 @@ read from a message object or directly from CDR bytes), keyed by topic the same 
 it as ``length < unstretched_length`` and both travel exactly, so the receiver derives it and
 the two can never disagree.
 
-Encoders accept ``out=`` (the dict a previous call returned) to refill the same message
-objects: publishing serializes synchronously, so reuse is safe and saves allocations per step.
+Encoders write the serialized form, ``{topic: bytes}`` (``*_wire``; ``Publisher.publish``
+takes bytes as they are, see ``cdr``); the ``*_messages`` forms are the same bytes as rclpy
+message objects, for code that wants to inspect or alter them.
 """
 from __future__ import annotations
 
@@ -17,14 +18,17 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 from geometry_msgs.msg import Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import JointState
 
 from tether_sim.core.snapshot import Command, FormationSnapshot, RigidBodySnapshot
-from tether_msgs_py import topics
+from tether_msgs_py import cdr, topics
 from tether_msgs_py.description import FORMATION, Description
-from tether_msgs_py.stamps import ns_to_seconds, stamp_headers, step_of
+from tether_msgs_py.stamps import ns_to_seconds, seconds_to_ns, step_of, step_time
 
-THRUST, REELS, TORQUE = 'thrust', 'reels', 'torque'   # command kinds a controller may output
+# Command kinds a controller may output: thrust for every body in one JointState (what our
+# controllers send), or as one WrenchStamped per body; reels; a rigid body's torque.
+THRUST, BODY_THRUST, REELS, TORQUE = 'thrust', 'body_thrust', 'reels', 'torque'
 
 
 def _frozen(values, shape=None) -> np.ndarray:
@@ -49,70 +53,87 @@ def _ordered(part, names: Sequence[str], field: str) -> np.ndarray:
     return values[[index[n] for n in names]]
 
 
-def _set_odometry(msg: Odometry, child: str, position, velocity,
-                  quaternion=(0.0, 0.0, 0.0, 1.0), omega=(0.0, 0.0, 0.0)) -> None:
-    msg.child_frame_id = child
-    p, q = msg.pose.pose.position, msg.pose.pose.orientation
-    p.x, p.y, p.z = (float(v) for v in position)
-    q.x, q.y, q.z, q.w = (float(v) for v in quaternion)
-    lin, ang = msg.twist.twist.linear, msg.twist.twist.angular
-    lin.x, lin.y, lin.z = (float(v) for v in velocity)
-    ang.x, ang.y, ang.z = (float(v) for v in omega)
-
-
-def _slot(out: dict, topic: str, msg_type):
-    """The message to refill for ``topic``, allocated on first use."""
-    msg = out.get(topic)
-    if msg is None:
-        msg = out[topic] = msg_type()
-    return msg
-
-
-def _vector3(msg, values) -> None:
-    msg.x, msg.y, msg.z = (float(v) for v in values)
+def as_messages(wire: Mapping[str, bytes], types: Mapping[str, type]) -> dict:
+    """``{topic: bytes}`` as rclpy message objects (``types``: topic -> message type)."""
+    return {topic: deserialize_message(data, types[topic]) for topic, data in wire.items()}
 
 
 # ---- formation state -------------------------------------------------------------------------
 
-def formation_messages(snap: FormationSnapshot, out: dict | None = None) -> dict:
-    """One step as ``{topic: msg}``: Odometry per body (eci; the body frame is aligned with eci,
-    so twist.linear is V in eci), JointState of tethers and of reels."""
-    if out is None:
-        out = {topics.odom(b): Odometry() for b in snap.body_names}
-        out[topics.TETHERS] = JointState(name=list(snap.tether_names))
-        out[topics.REELS_STATE] = JointState(name=list(snap.tether_names))
-    for i, body in enumerate(snap.body_names):
-        _set_odometry(out[topics.odom(body)], body, snap.position[i], snap.velocity[i])
-    tethers, reels = out[topics.TETHERS], out[topics.REELS_STATE]
-    tethers.position = np.asarray(snap.tether_length, dtype=float)
-    tethers.velocity = np.asarray(snap.tether_rate, dtype=float)
-    tethers.effort = np.asarray(snap.tether_tension, dtype=float)
-    reels.position = np.asarray(snap.unstretched_length, dtype=float)
-    stamp_headers(out.values(), snap.t, topics.FRAME_ECI)
+def body_joint_names(body_names: Sequence[str]) -> tuple[str, ...]:
+    """Each body as three prismatic joints along the eci axes: ``<body>/x``, ``/y``, ``/z``."""
+    return tuple(f'{b}/{axis}' for b in body_names for axis in 'xyz')
+
+
+def state_joint_names(body_names: Sequence[str], tether_names: Sequence[str]) -> tuple[str, ...]:
+    """Joints of ``/formation/state``: the body joints, each tether, each tether's reel."""
+    return (*body_joint_names(body_names), *tether_names, *(f'{t}/reel' for t in tether_names))
+
+
+def formation_wire(snap: FormationSnapshot, held_thrust=None, reel_rate=None, views: bool = True) -> dict:
+    """One step as ``{topic: bytes}``, the snapshot first:
+
+    ``/formation/state`` (JointState, the whole step in one message, what controllers and the
+    monitor read): body joints ``<body>/x|y|z`` with position r (m, eci), velocity V (m/s) and
+    effort the thrust held over the interval that ended at this step (N; ``held_thrust``,
+    zero if None); tether joints with length (m), rate (m/s), tension (N); reel joints
+    ``<tether>/reel`` with the unstretched length (m), its rate over that interval
+    (``reel_rate``, m/s, zero if None) and the tension it holds (N).
+
+    With ``views``, the same step for tools: Odometry per body (eci; the body frame is
+    aligned with eci, so twist.linear is V in eci), JointState of tethers and of reels.
+    """
+    ns = seconds_to_ns(snap.t)
+    n, m = len(snap.body_names), len(snap.tether_names)
+    held = np.zeros((n, 3)) if held_thrust is None else np.asarray(held_thrust, dtype=float)
+    rate = np.zeros(m) if reel_rate is None else reel_rate
+    out = {topics.STATE: cdr.joint_state(
+        ns, topics.FRAME_ECI, state_joint_names(snap.body_names, snap.tether_names),
+        np.concatenate((snap.position.ravel(), snap.tether_length, snap.unstretched_length)),
+        np.concatenate((snap.velocity.ravel(), snap.tether_rate, rate)),
+        np.concatenate((held.ravel(), snap.tether_tension, snap.tether_tension)))}
+    if not views:
+        return out
+    out.update({topics.odom(b): cdr.odometry(ns, topics.FRAME_ECI, b, snap.position[i], snap.velocity[i])
+                for i, b in enumerate(snap.body_names)})
+    out[topics.TETHERS] = cdr.joint_state(ns, topics.FRAME_ECI, snap.tether_names, snap.tether_length,
+                                          snap.tether_rate, snap.tether_tension)
+    out[topics.REELS_STATE] = cdr.joint_state(ns, topics.FRAME_ECI, snap.tether_names, snap.unstretched_length)
     return out
 
 
 def formation_snapshot(description: Description, parts: Mapping) -> FormationSnapshot:
-    """Rebuild the snapshot from one step's ``{topic: part}`` (all parts, same stamp)."""
+    """Rebuild the snapshot from one step's ``/formation/state`` part."""
+    state = parts[topics.STATE]
     names = description.tether_names
-    odoms = [parts[topics.odom(b)] for b in description.body_names]
-    tethers, reels = parts[topics.TETHERS], parts[topics.REELS_STATE]
-    length = _frozen(_ordered(tethers, names, 'position'))
-    unstretched = _frozen(_ordered(reels, names, 'position'))
-    n = len(description.body_names)
+    n, m = len(description.body_names), len(names)
+    joints = state_joint_names(description.body_names, names)
+    position, velocity = _ordered(state, joints, 'position'), _ordered(state, joints, 'velocity')
+    length = _frozen(position[3 * n:3 * n + m])
+    unstretched = _frozen(position[3 * n + m:])
     slack = length < unstretched
     slack.flags.writeable = False
     return FormationSnapshot(
-        step=step_of(tethers.ns, description.control_dt), t=ns_to_seconds(tethers.ns),
+        step=step_of(state.ns, description.control_dt), t=ns_to_seconds(state.ns),
         body_names=tuple(description.body_names), tether_names=tuple(names),
-        tether_pairs=np.array(description.tether_pairs, dtype=int).reshape(len(names), 2),
+        tether_pairs=np.array(description.tether_pairs, dtype=int).reshape(m, 2),
         masses=_frozen(description.masses),
-        position=_frozen([o.position for o in odoms], (n, 3)),
-        velocity=_frozen([o.linear for o in odoms], (n, 3)),
-        tether_length=length,
-        tether_rate=_frozen(_ordered(tethers, names, 'velocity')),
-        tether_tension=_frozen(_ordered(tethers, names, 'effort')),
+        position=_frozen(position[:3 * n], (n, 3)), velocity=_frozen(velocity[:3 * n], (n, 3)),
+        tether_length=length, tether_rate=_frozen(velocity[3 * n:3 * n + m]),
+        tether_tension=_frozen(_ordered(state, joints, 'effort')[3 * n:3 * n + m]),
         tether_slack=slack, unstretched_length=unstretched)
+
+
+def held_thrust(description: Description, part) -> tuple[int, np.ndarray] | None:
+    """(stamp ns of the step before, (N, 3) thrust held from it to this step) from a
+    ``/formation/state`` part; None at step 0, which has no interval before it."""
+    step = step_of(part.ns, description.control_dt)
+    if step == 0:
+        return None
+    n = len(description.body_names)
+    joints = state_joint_names(description.body_names, description.tether_names)
+    thrust = np.array(_ordered(part, joints, 'effort')[:3 * n]).reshape(n, 3)
+    return seconds_to_ns(step_time(step - 1, description.control_dt)), thrust
 
 
 # ---- rigid-body state ------------------------------------------------------------------------
@@ -121,22 +142,16 @@ def rotor_names(n: int) -> list[str]:
     return [f'rotor{i + 1}' for i in range(n)]
 
 
-def rigid_body_messages(snap: RigidBodySnapshot, out: dict | None = None) -> dict:
+def rigid_body_wire(snap: RigidBodySnapshot) -> dict:
     """Odometry (position and twist.linear in eci, orientation = body -> eci, twist.angular =
     omega in body axes), 3-1-3 angles of the body wrt eci (eq 4.28), H in eci, rotor rates."""
-    if out is None:
-        out = {topics.RIGID_ODOM: Odometry(), topics.RIGID_EULER_313: Vector3Stamped(),
-               topics.RIGID_ANGULAR_MOMENTUM: Vector3Stamped(),
-               topics.RIGID_ROTORS: JointState(name=rotor_names(len(snap.rotor_rates)))}
-    _set_odometry(out[topics.RIGID_ODOM], topics.FRAME_RIGID_BODY, snap.position, snap.velocity,
-                  snap.quaternion_ib, snap.omega_body)
-    _vector3(out[topics.RIGID_EULER_313].vector, snap.euler_313)
-    _vector3(out[topics.RIGID_ANGULAR_MOMENTUM].vector, snap.angular_momentum)
-    out[topics.RIGID_ROTORS].velocity = np.asarray(snap.rotor_rates, dtype=float)
-    stamp_headers(out.values(), snap.t, topics.FRAME_ECI)
-    out[topics.RIGID_EULER_313].header.frame_id = topics.FRAME_ECI
-    out[topics.RIGID_ROTORS].header.frame_id = topics.FRAME_RIGID_BODY
-    return out
+    ns = seconds_to_ns(snap.t)
+    return {topics.RIGID_ODOM: cdr.odometry(ns, topics.FRAME_ECI, topics.FRAME_RIGID_BODY, snap.position,
+                                            snap.velocity, snap.quaternion_ib, snap.omega_body),
+            topics.RIGID_EULER_313: cdr.vector3_stamped(ns, topics.FRAME_ECI, snap.euler_313),
+            topics.RIGID_ANGULAR_MOMENTUM: cdr.vector3_stamped(ns, topics.FRAME_ECI, snap.angular_momentum),
+            topics.RIGID_ROTORS: cdr.joint_state(ns, topics.FRAME_RIGID_BODY, rotor_names(len(snap.rotor_rates)),
+                                                 velocity=snap.rotor_rates)}
 
 
 def rigid_body_snapshot(description: Description, parts: Mapping) -> RigidBodySnapshot:
@@ -151,23 +166,43 @@ def rigid_body_snapshot(description: Description, parts: Mapping) -> RigidBodySn
                                      'velocity')))
 
 
-def state_types(description: Description) -> dict:
-    """{topic: message type} of one step's state messages (the parts a receiver collects)."""
+def snapshot_types(description: Description) -> dict:
+    """{topic: message type} a follower reads to rebuild each step: a formation's one
+    ``/formation/state``, or the rigid body's state topics."""
     if description.kind == FORMATION:
-        return {**{topics.odom(b): Odometry for b in description.body_names},
-                topics.TETHERS: JointState, topics.REELS_STATE: JointState}
+        return {topics.STATE: JointState}
     return {topics.RIGID_ODOM: Odometry, topics.RIGID_EULER_313: Vector3Stamped,
             topics.RIGID_ANGULAR_MOMENTUM: Vector3Stamped, topics.RIGID_ROTORS: JointState}
 
 
-def state_topics(description: Description) -> tuple[str, ...]:
-    return tuple(state_types(description))
+def snapshot_topics(description: Description) -> tuple[str, ...]:
+    return tuple(snapshot_types(description))
 
 
-def state_messages(snap, out: dict | None = None) -> dict:
+def state_types(description: Description) -> dict:
+    """{topic: message type} of everything the simulator publishes about one step's state:
+    the snapshot topics, and for a formation the per-body and per-tether views for tools."""
+    types = snapshot_types(description)
+    if description.kind == FORMATION:
+        types |= {**{topics.odom(b): Odometry for b in description.body_names},
+                  topics.TETHERS: JointState, topics.REELS_STATE: JointState}
+    return types
+
+
+def state_wire(snap, held_thrust=None, reel_rate=None, views: bool = True) -> dict:
+    """``held_thrust``, ``reel_rate``, ``views``: see ``formation_wire`` (a rigid body's state
+    topics are all its snapshot)."""
     if isinstance(snap, FormationSnapshot):
-        return formation_messages(snap, out)
-    return rigid_body_messages(snap, out)
+        return formation_wire(snap, held_thrust, reel_rate, views)
+    return rigid_body_wire(snap)
+
+
+def state_messages(snap, held_thrust=None, reel_rate=None) -> dict:
+    """One step's state as message objects (see ``state_wire``)."""
+    wire = state_wire(snap, held_thrust, reel_rate)
+    types = state_types(Description.of_formation(snap, 1.0) if isinstance(snap, FormationSnapshot)
+                        else Description.of_rigid_body(snap, 1.0))
+    return as_messages(wire, types)
 
 
 def snapshot_from_parts(description: Description, parts: Mapping):
@@ -180,16 +215,18 @@ def snapshot_from_parts(description: Description, parts: Mapping):
 
 def command_kinds(description: Description) -> tuple[str, ...]:
     """Command kinds the simulated model accepts."""
-    return (THRUST, REELS) if description.kind == FORMATION else (TORQUE,)
+    return (THRUST, BODY_THRUST, REELS) if description.kind == FORMATION else (TORQUE,)
 
 
 def command_types(description: Description, outputs) -> dict:
     """{topic: message type} a controller with these output kinds publishes, one each per step."""
-    unknown = set(outputs) - {THRUST, REELS, TORQUE}
+    unknown = set(outputs) - {THRUST, BODY_THRUST, REELS, TORQUE}
     if unknown:
         raise ValueError(f'unknown command kinds {sorted(unknown)}')
     result = {}
     if THRUST in outputs:
+        result[topics.THRUST_COMMAND] = JointState
+    if BODY_THRUST in outputs:
         result.update({topics.thrust_command(b): WrenchStamped for b in description.body_names})
     if REELS in outputs:
         result[topics.REELS_COMMAND] = JointState
@@ -202,59 +239,66 @@ def command_topics(description: Description, outputs) -> tuple[str, ...]:
     return tuple(command_types(description, outputs))
 
 
-def wrench_messages(force: np.ndarray | None, t: float, description: Description,
-                    topic_of, out: dict | None = None) -> dict:
+def wrench_wire(force: np.ndarray | None, t: float, description: Description, topic_of) -> dict:
     """Per-body WrenchStamped (force in N, eci; None = zero), e.g. thrust command or applied."""
-    if out is None:
-        out = {}
-    msgs = [_slot(out, topic_of(b), WrenchStamped) for b in description.body_names]
-    for i, msg in enumerate(msgs):
-        _vector3(msg.wrench.force, (0.0, 0.0, 0.0) if force is None else force[i])
-    stamp_headers(msgs, t, topics.FRAME_ECI)
-    return out
+    ns = seconds_to_ns(t)
+    return {topic_of(b): cdr.wrench_stamped(ns, topics.FRAME_ECI, force=cdr.ZERO3 if force is None else force[i])
+            for i, b in enumerate(description.body_names)}
 
 
-def command_messages(command: Command, t: float, description: Description, outputs,
-                     out: dict | None = None) -> dict:
+def torque_wire(torque, t: float) -> bytes:
+    """Body-frame torque (N m; None = zero) stamped t, e.g. commanded or applied."""
+    return cdr.wrench_stamped(seconds_to_ns(t), topics.FRAME_RIGID_BODY,
+                              torque=cdr.ZERO3 if torque is None else torque)
+
+
+def command_wire(command: Command, t: float, description: Description, outputs) -> dict:
     """A controller's reply for step t: one message per ``command_topics`` entry, stamped t.
 
     Absent parts still produce a message, so the simulator can tell "nothing to do" from "not
     yet arrived": zero force, zero torque, or an empty reel JointState (keep current lengths).
+    Thrust in one JointState: the body joints, effort = force (N, eci) along each axis.
     """
-    if out is None:
-        out = {}
+    out = {}
     if THRUST in outputs:
-        wrench_messages(command.thrust, t, description, topics.thrust_command, out)
+        n = len(description.body_names)
+        force = np.zeros((n, 3)) if command.thrust is None else np.asarray(command.thrust, dtype=float)
+        out[topics.THRUST_COMMAND] = cdr.joint_state(seconds_to_ns(t), topics.FRAME_ECI,
+                                                     body_joint_names(description.body_names), effort=force.ravel())
+    if BODY_THRUST in outputs:
+        out.update(wrench_wire(command.thrust, t, description, topics.thrust_command))
     if REELS in outputs:
-        reels = _slot(out, topics.REELS_COMMAND, JointState)
-        if command.unstretched_length is None:
-            reels.name, reels.position = [], []
-        else:
-            reels.name = list(description.tether_names)
-            reels.position = np.asarray(command.unstretched_length, dtype=float)
-        stamp_headers([reels], t, topics.FRAME_ECI)
+        lengths = command.unstretched_length
+        out[topics.REELS_COMMAND] = cdr.joint_state(
+            seconds_to_ns(t), topics.FRAME_ECI, () if lengths is None else description.tether_names,
+            () if lengths is None else lengths)
     if TORQUE in outputs:
-        torque_message(command.torque, t, _slot(out, topics.RIGID_TORQUE_COMMAND, WrenchStamped))
+        out[topics.RIGID_TORQUE_COMMAND] = torque_wire(command.torque, t)
     return out
 
 
-def torque_message(torque, t: float, msg: WrenchStamped | None = None) -> WrenchStamped:
-    """Body-frame torque (N m; None = zero) stamped t, e.g. commanded or applied."""
-    msg = msg or WrenchStamped()
-    _vector3(msg.wrench.torque, (0.0, 0.0, 0.0) if torque is None else torque)
-    stamp_headers([msg], t, topics.FRAME_RIGID_BODY)
-    return msg
+def command_messages(command: Command, t: float, description: Description, outputs) -> dict:
+    """A controller's reply as message objects (see ``command_wire``)."""
+    return as_messages(command_wire(command, t, description, outputs), command_types(description, outputs))
 
 
 def command_from_parts(description: Description, parts: Mapping) -> Command:
     """One controller's Command from its parts of one step (topics it did not send: None).
 
-    Raises ValueError on a reel command naming unknown tethers or leaving some out.
+    Raises ValueError on a reel command naming unknown tethers or leaving some out, and on a
+    thrust JointState naming unknown joints or leaving some out. Per-body WrenchStamped parts
+    override the JointState's rows (a controller normally sends one form).
     """
     thrust = None
     bodies = description.body_names
+    if (joints := parts.get(topics.THRUST_COMMAND)) is not None:
+        names = body_joint_names(bodies)
+        unknown = set(joints.name) - set(names)
+        if unknown:
+            raise ValueError(f'thrust command for unknown joints {sorted(unknown)}')
+        thrust = np.array(_ordered(joints, names, 'effort')).reshape(len(bodies), 3)
     if any(topics.thrust_command(b) in parts for b in bodies):
-        thrust = np.zeros((len(bodies), 3))
+        thrust = np.zeros((len(bodies), 3)) if thrust is None else thrust
         for i, b in enumerate(bodies):
             if (part := parts.get(topics.thrust_command(b))) is not None:
                 thrust[i] = part.force

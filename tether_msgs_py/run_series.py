@@ -1,8 +1,9 @@
 """A whole run rebuilt from its messages: for the monitor (live) and for recordings (offline).
 
-State parts assemble into snapshots (SnapshotAssembler); the applied thrust or torque is
-joined to the step whose stamp it carries (it was held over [t_k, t_k+1)), whichever arrives
-first. The result is the core's own series type, grown as steps arrive, so metrics computed
+State parts assemble into snapshots (SnapshotAssembler); what was applied over [t_k, t_k+1)
+is joined to step k, whichever arrives first: a formation's thrust comes with step k+1's
+``/formation/state`` (its body joints' effort), a rigid body's torque on ``torque_applied``
+stamped t_k. The result is the core's own series type, grown as steps arrive, so metrics computed
 from it are those of the in-process run to the bit.
 """
 from __future__ import annotations
@@ -11,15 +12,15 @@ import numpy as np
 
 from tether_msgs_py import topics
 from tether_msgs_py.assembler import SnapshotAssembler
+from tether_msgs_py.conversions import held_thrust
 from tether_msgs_py.description import FORMATION, Description
 from tether_sim.core.series import FormationSeries
 from tether_sim.core.timebase import seconds_to_ns
 
 
 def applied_topics(description: Description) -> tuple[str, ...]:
-    if description.kind == FORMATION:
-        return tuple(topics.thrust_applied(b) for b in description.body_names)
-    return (topics.RIGID_TORQUE_APPLIED,)
+    """Topics a follower reads for what was applied (a formation's ride on its state)."""
+    return () if description.kind == FORMATION else (topics.RIGID_TORQUE_APPLIED,)
 
 
 class RunSeries:
@@ -27,7 +28,7 @@ class RunSeries:
         self.description = description
         self.formation = description.kind == FORMATION
         self.assembler = SnapshotAssembler(description)
-        self._applied_index = {t: i for i, t in enumerate(applied_topics(description))}
+        self._applied_topics = frozenset(applied_topics(description))
         self._applied: dict[int, np.ndarray] = {}   # stamp ns -> (N, 3) thrust or (1, 3) torque
         self._row: dict[int, int] = {}              # stamp ns -> row of the series
         self.series: FormationSeries | None = None  # formation runs
@@ -37,19 +38,24 @@ class RunSeries:
 
     def add(self, topic: str, part):
         """Any part of the run (offline use); returns the snapshot it completed, else None."""
-        if topic in self._applied_index:
+        if topic in self._applied_topics:
             self.add_applied(topic, part)
             return None
+        if self.formation and topic == topics.STATE and (held := held_thrust(self.description, part)):
+            self._join(*held)
         snap = self.assembler.add(topic, part)
         if snap is not None:
             self.add_snapshot(snap)
         return snap
 
     def add_applied(self, topic: str, part) -> None:
-        row = self._applied.setdefault(part.ns, np.zeros((len(self._applied_index), 3)))
-        row[self._applied_index[topic]] = part.force if self.formation else part.torque
-        if self.formation and part.ns in self._row:
-            self.series.set_thrust(self._row[part.ns], row)
+        """A rigid body's applied torque, stamped with the step it was applied from."""
+        self._applied[part.ns] = np.array([part.torque])
+
+    def _join(self, ns: int, thrust: np.ndarray) -> None:
+        self._applied[ns] = thrust
+        if ns in self._row:
+            self.series.set_thrust(self._row[ns], thrust)
 
     def add_snapshot(self, snap) -> None:
         ns = seconds_to_ns(snap.t)

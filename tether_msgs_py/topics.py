@@ -14,13 +14,16 @@ DESCRIPTION = '/simulator/description'   # std_msgs/String, JSON FormationDescri
 STATUS = '/simulator/status'             # diagnostic_msgs/DiagnosticArray, run state changes
 LOCKSTEP_READY = '/lockstep/ready'       # diagnostic_msgs/DiagnosticArray, controller manifests
 
-# Formation state, published by the simulator every control step.
+# Formation state, published by the simulator every control step: the whole step in one
+# message (what followers read), then per-body and per-tether views of it for tools.
+STATE = '/formation/state'               # sensor_msgs/JointState (conversions.formation_wire)
 TETHERS = '/formation/tethers'           # sensor_msgs/JointState
 REELS_STATE = '/formation/reels/state'   # sensor_msgs/JointState
 MARKERS = '/formation/markers'           # visualization_msgs/MarkerArray (decimated)
 
 # Formation commands (controllers) and what the simulator applied.
-REELS_COMMAND = '/formation/reels/command'  # sensor_msgs/JointState
+THRUST_COMMAND = '/formation/thrust_command'  # sensor_msgs/JointState, body joints' effort = force
+REELS_COMMAND = '/formation/reels/command'    # sensor_msgs/JointState
 
 
 def odom(body: str) -> str:
@@ -29,7 +32,7 @@ def odom(body: str) -> str:
 
 
 def thrust_command(body: str) -> str:
-    """geometry_msgs/WrenchStamped commanded by a controller."""
+    """geometry_msgs/WrenchStamped commanded by a controller (the per-body form of THRUST_COMMAND)."""
     return f'/formation/{body}/thrust_command'
 
 

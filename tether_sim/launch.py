@@ -214,7 +214,8 @@ class Launch:
         for entry in self.scenario['control']['controllers']:
             self._start(entry['law'])
         followers = 1 + bool(self.record)   # the monitor, and the recorder
-        sim_args = ['-p', f'step_timeout:={self.step_timeout}', '-p', f'followers:={followers}']
+        sim_args = ['-p', f'step_timeout:={self.step_timeout}', '-p', f'followers:={followers}',
+                    '-p', f'recorders:={int(bool(self.record))}']
         if self.realtime:
             sim_args += ['-p', 'pacing:=realtime', '-p', f'rate:={self.realtime}']
         self._start('simulator', *sim_args)

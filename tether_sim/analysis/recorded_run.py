@@ -46,7 +46,7 @@ class RecordedAnalysis:
         if status.states_dropped:
             out.append(f'{status.states_dropped} states lack some state message and are left out')
         if status.thrust_missing:
-            out.append(f'{status.thrust_missing} steps have no thrust_applied message; '
+            out.append(f'{status.thrust_missing} steps have no applied thrust or torque recorded; '
                        'their thrust counts as zero in delta-V and firings')
         return out
 

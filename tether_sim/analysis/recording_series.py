@@ -20,7 +20,7 @@ from pathlib import Path
 from geometry_msgs.msg import WrenchStamped
 
 from tether_msgs_py import parts, topics
-from tether_msgs_py.conversions import state_types
+from tether_msgs_py.conversions import snapshot_types
 from tether_msgs_py.description import Description
 from tether_msgs_py.lockstep import status_of
 from tether_msgs_py.run_series import RunSeries, applied_topics
@@ -44,7 +44,7 @@ class RecordingStatus:
     chunks: int
     states: int              # complete states rebuilt (rows of the series; steps + 1)
     states_dropped: int      # stamps with some state message missing (never in a whole file)
-    thrust_missing: int      # formation rows before the last without thrust_applied: taken as 0
+    thrust_missing: int      # formation rows before the last without applied thrust: taken as 0
     run_state: str | None = None     # the simulator's last recorded status (finished, failed, running, ...)
     run_message: str | None = None   # its text, e.g. why the run failed
 
@@ -96,7 +96,7 @@ class _Collector:
     def _start(self, description: Description) -> None:
         self.description = description
         self.run = RunSeries(description)
-        self.types = state_types(description) | {t: WrenchStamped for t in applied_topics(description)}
+        self.types = snapshot_types(description) | {t: WrenchStamped for t in applied_topics(description)}
         for message in self.waiting:
             self._take(message)
         self.waiting = []

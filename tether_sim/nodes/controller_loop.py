@@ -26,7 +26,7 @@ class ControllerLoop:
         self.node, self.law, self.outputs = node, law, tuple(outputs)
         self.listener = SnapshotListener(node, self._reply, self._announce)
         self.replies = 0
-        self._pubs, self._out, self._ready = {}, None, None
+        self._pubs, self._ready = {}, None
         self.counter = PublishedCounter(node)
 
     def run(self) -> int:
@@ -43,7 +43,6 @@ class ControllerLoop:
 
     def _reply(self, snap) -> None:
         command = self.law.command(snap)
-        self._out = cv.command_messages(command, snap.t, self.listener.description, self.outputs, self._out)
-        for topic, msg in self._out.items():
-            self.counter.publish(self._pubs[topic], msg)
+        for topic, data in cv.command_wire(command, snap.t, self.listener.description, self.outputs).items():
+            self.counter.publish(self._pubs[topic], data)
         self.replies += 1

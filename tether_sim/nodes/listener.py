@@ -2,11 +2,14 @@
 
 Shared by controllers, the monitor and anything else that consumes state: waits for the
 simulator's latched description, subscribes to that run's state topics, assembles each step
-(``SnapshotAssembler``) and calls ``on_snapshot(snapshot)``; ``run()`` returns once the
-simulator reports the run finished or failed.
+(``SnapshotAssembler``, or ``on_part(topic, part)`` returning the snapshot a part completed,
+e.g. the monitor's RunSeries) and calls ``on_snapshot(snapshot)``; ``run()`` returns once the
+simulator reports the run finished or failed. A follower off the lockstep path (the monitor)
+passes ``batch_s`` to wake at most that often and take every step queued meanwhile.
 """
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
 from diagnostic_msgs.msg import DiagnosticArray
@@ -16,13 +19,16 @@ from tether_msgs_py import conversions as cv, qos, topics
 from tether_msgs_py.assembler import SnapshotAssembler
 from tether_msgs_py.description import Description
 from tether_msgs_py.lockstep import FAILED, FINISHED, status_of
-from tether_sim.nodes.runtime import EXIT_OK, Waiter, subscribe_parts
+from tether_sim.nodes.runtime import EXIT_OK, OwnClock, Waiter, subscribe_parts
 
 
 class SnapshotListener:
-    def __init__(self, node, on_snapshot: Callable, on_description: Callable | None = None):
-        self.node, self.on_snapshot, self.on_description = node, on_snapshot, on_description
+    def __init__(self, node, on_snapshot: Callable, on_description: Callable | None = None,
+                 on_part: Callable | None = None, batch_s: float = 0.0):
+        self.node, self.on_snapshot, self.on_description, self.on_part = node, on_snapshot, on_description, on_part
         self.waiter = Waiter(node)
+        self.clock = OwnClock(node)
+        self.batch_s = batch_s   # wall s to let steps queue up between wakes (0: wake per message)
         self.description: Description | None = None
         self.assembler: SnapshotAssembler | None = None
         self.final_status: dict | None = None   # the simulator's last word, once the run ended
@@ -32,6 +38,8 @@ class SnapshotListener:
     def run(self) -> int:
         while self.final_status is None:
             self.waiter.spin_once(0.5)
+            if self.batch_s:
+                time.sleep(self.batch_s)
         return EXIT_OK
 
     def _on_description(self, msg) -> None:
@@ -41,12 +49,13 @@ class SnapshotListener:
         self.assembler = SnapshotAssembler(self.description)
         if self.on_description is not None:
             self.on_description(self.description)
-        for topic, msg_type in cv.state_types(self.description).items():
+        for topic, msg_type in cv.snapshot_types(self.description).items():
             subscribe_parts(self.node, msg_type, topic, self._on_state, qos.STREAM)
 
     def _on_state(self, topic, part) -> None:
-        snap = self.assembler.add(topic, part)
+        snap = (self.on_part or self.assembler.add)(topic, part)
         if snap is not None:
+            self.clock.set(part.ns)
             self.on_snapshot(snap)
 
     def _on_status(self, msg) -> None:

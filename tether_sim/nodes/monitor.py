@@ -28,6 +28,9 @@ from tether_sim.scenario import load_scenario
 
 NODE_NAME = 'monitor'
 FINAL_WAIT_S = 10.0   # after the simulator's last word, for the last messages still in flight
+# Wall seconds between wakes: the monitor takes the steps queued meanwhile in one go, instead of
+# waking for every step on the cores the lockstep loop needs (STATE_DEPTH steps of headroom).
+BATCH_S = 0.01
 
 
 class Monitor:
@@ -37,12 +40,15 @@ class Monitor:
         self.period = p('metrics_period_s', 100.0).value
         self.summary_path = p('summary_path', '').value
         self.series_path = p('series_path', '').value
+        batch_s = p('batch_s', BATCH_S).value
         self.run_series: RunSeries | None = None
         self._next_publish = 0.0
         self._metrics_pub = self.node.create_publisher(DiagnosticArray, topics.METRICS, qos.METRICS)
         self._metric_pubs = {}
         self.counter = PublishedCounter(self.node)
-        self.listener = SnapshotListener(self.node, self._on_snapshot, self._on_description)
+        self.listener = SnapshotListener(self.node, self._on_snapshot, self._on_description,
+                                         on_part=lambda topic, part: self.run_series.add(topic, part),
+                                         batch_s=batch_s)
 
     def _on_description(self, desc) -> None:
         self.run_series = RunSeries(desc)
@@ -51,7 +57,6 @@ class Monitor:
             subscribe_parts(self.node, WrenchStamped, topic, self.run_series.add_applied, qos.STREAM)
 
     def _on_snapshot(self, snap) -> None:
-        self.run_series.add_snapshot(snap)
         if snap.t >= self._next_publish and self.run_series.steps_received > 1:
             self._publish(snap.t, self.metrics(self.run_series)[1])
             self._next_publish = snap.t + self.period
@@ -69,8 +74,8 @@ class Monitor:
         final = self.listener.final_status
 
         def done() -> bool:
-            # The last step's state can overtake the thrust applied over the step before it
-            # (DDS orders each topic, not across topics): wait for both.
+            # A rigid body's last step can overtake the torque applied over the step before
+            # it (DDS orders each topic, not across topics): wait for both.
             r = self.run_series
             return r is not None and r.last is not None and r.last.step >= int(final['step']) \
                 and r.thrust_missing == 0

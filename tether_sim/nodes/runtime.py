@@ -13,23 +13,47 @@ import time
 from collections.abc import Callable
 
 import rclpy
+from rclpy.clock import ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerGuardCondition
 from rclpy.subscription import Subscription
+from rclpy.time import Time
 
 from tether_msgs_py import parts
 from tether_msgs_py.lockstep import LockstepError
 
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
+CLOCK_TOPIC = '/clock'
 
 
 def make_node(name: str, *, use_sim_time: bool) -> Node:
     """A node with use_sim_time fixed by its role: the simulator owns /clock (False), every
     other node follows it (True), so stamps and node clocks agree in lockstep and replay."""
     return rclpy.create_node(name, parameter_overrides=[Parameter('use_sim_time', value=use_sim_time)])
+
+
+class OwnClock:
+    """The node clock of the node that publishes /clock, set directly instead of heard back.
+
+    The simulator runs on sim time like every node (use_sim_time true, so its logs and clock
+    read sim time), but hearing its own /clock over DDS costs a delivery and a callback per
+    step on the lockstep path (measured here: 788 vs 937 steps/s for simulator and
+    controller). So the TimeSource's /clock subscription is removed and ``set(ns)`` moves the
+    clock as each tick is published; with use_sim_time false the clock stays wall time.
+    """
+
+    def __init__(self, node: Node):
+        self._clock = node.get_clock() if node.get_parameter('use_sim_time').value else None
+        for sub in list(node.subscriptions):
+            if self._clock is not None and sub.topic_name == CLOCK_TOPIC:
+                node.destroy_subscription(sub)
+
+    def set(self, ns: int) -> None:
+        if self._clock is not None:
+            self._clock.set_ros_time_override(Time(nanoseconds=ns, clock_type=ClockType.ROS_TIME))
 
 
 def subscribe_parts(node: Node, msg_type, topic: str, callback: Callable, qos,
@@ -56,8 +80,22 @@ class Waiter:
         self.executor = SingleThreadedExecutor(context=node.context)
         self.executor.add_node(node)
         self._sigint = SignalHandlerGuardCondition(context=node.context)
-        self._shape = None
+        self._entities = None   # the node's subscriptions, services and timers last seen
         self._wait_set = None
+
+    def _refresh(self) -> None:
+        """Resize the wait set and cache the entities' handles when entities come or go."""
+        node = self.node
+        entities = (tuple(node.subscriptions), tuple(node.services), tuple(node.timers))
+        if entities == self._entities:
+            return
+        subs, services, timers = entities
+        self._wait_set = _rclpy.WaitSet(len(subs), 1, len(timers), 0, len(services), 0, node.context.handle)
+        self._entities = entities
+        self._subs = [(s, s.handle, s.handle.pointer) for s in subs]
+        self._others = [(self._wait_set.add_service, s.handle) for s in services] + \
+                       [(self._wait_set.add_timer, t.handle) for t in timers]
+        self._guard = self._sigint.handle
 
     def spin_once(self, timeout_s: float) -> None:
         """Wait up to timeout_s for anything, dispatch what is ready. Raises
@@ -65,27 +103,21 @@ class Waiter:
         context = self.node.context
         if not context.ok():
             raise ExternalShutdownException()
-        subs, services, timers = list(self.node.subscriptions), list(self.node.services), list(self.node.timers)
-        shape = (len(subs), len(services), len(timers))
-        if shape != self._shape:   # entities were added: resize once, reuse afterwards
-            self._wait_set = _rclpy.WaitSet(shape[0], 1, shape[2], 0, shape[1], 0, context.handle)
-            self._shape = shape
+        self._refresh()
         ws = self._wait_set
         ws.clear_entities()
-        for s in subs:
-            ws.add_subscription(s.handle)
-        for s in services:
-            ws.add_service(s.handle)
-        for t in timers:
-            ws.add_timer(t.handle)
-        ws.add_guard_condition(self._sigint.handle)
+        for _, handle, _ in self._subs:
+            ws.add_subscription(handle)
+        for add, handle in self._others:
+            add(handle)
+        ws.add_guard_condition(self._guard)
         ws.wait(int(timeout_s * 1e9))
         if not context.ok():
             raise ExternalShutdownException()
         ready = ws.get_ready_entities('subscription')
-        for s in subs:
-            if s.handle.pointer in ready:
-                _drain(s)
+        for sub, _, pointer in self._subs:
+            if pointer in ready:
+                _drain(sub)
         if ws.get_ready_entities('service') or ws.get_ready_entities('timer'):
             self.executor.spin_once(timeout_sec=0.0)
 

@@ -30,14 +30,15 @@ from std_srvs.srv import Trigger
 from visualization_msgs.msg import MarkerArray
 
 from tether_sim.core.snapshot import Command, FormationSnapshot
-from tether_msgs_py import conversions as cv, qos, topics
+from tether_msgs_py import cdr, conversions as cv, qos, topics
 from tether_msgs_py.description import Description
 from tether_msgs_py.lockstep import (FAILED, FINISHED, PAUSED, RUNNING, LockstepError, Manifest,
                                      StepCollector, status_message)
 from tether_msgs_py.markers import formation_markers
-from tether_msgs_py.stamps import seconds_to_ns, to_stamp
+from tether_msgs_py.run_series import applied_topics
+from tether_msgs_py.stamps import seconds_to_ns
 from tether_sim.nodes.published_counts import PublishedCounter
-from tether_sim.nodes.runtime import Waiter, subscribe_parts
+from tether_sim.nodes.runtime import OwnClock, Waiter, subscribe_parts
 
 LOCKSTEP, REALTIME = 'lockstep', 'realtime'
 FINAL_ACK_TIMEOUT = Duration(seconds=2.0)   # a dead subscriber must not hold up the exit
@@ -64,7 +65,7 @@ class RunStats:
 class SimulatorLoop:
     def __init__(self, node, sim, controllers=(), *, scenario: dict | None = None, pacing: str = LOCKSTEP,
                  rate: float = 1.0, step_timeout: float = 5.0, startup_timeout: float = 30.0,
-                 markers_every: int = 0, start_paused: bool = False, followers: int = 0):
+                 markers_every: int = 0, start_paused: bool = False, followers: int = 0, recorders: int = 0):
         if pacing not in (LOCKSTEP, REALTIME):
             raise ValueError(f'pacing must be {LOCKSTEP!r} or {REALTIME!r}, not {pacing!r}')
         self.node, self.sim, self.pacing, self.rate = node, sim, pacing, rate
@@ -75,7 +76,7 @@ class SimulatorLoop:
         self.stats = RunStats()
         self.waiter = Waiter(node)
         self.paused, self._single_steps, self._reset_requested = start_paused, 0, False
-        self.followers = followers
+        self.followers, self.recorders = followers, recorders
         self._last_progress = time.monotonic()
         self._warned: set[str] = set()   # fault kinds already logged
 
@@ -83,15 +84,19 @@ class SimulatorLoop:
         self.counter = PublishedCounter(node)   # lets a recorder check it lost nothing
         self._state_pubs = {t: pub(m, t, qos.STREAM) for t, m in cv.state_types(self.description).items()}
         self._clock_pub = pub(Clock, topics.CLOCK, qos.CLOCK)
+        self.own_clock = OwnClock(node)
         self._status_pub = pub(DiagnosticArray, topics.STATUS, qos.LATCHED)
         self._description_pub = pub(String, topics.DESCRIPTION, qos.LATCHED)
         self._markers_pub = pub(MarkerArray, topics.MARKERS, qos.MARKERS) \
             if markers_every and isinstance(snap, FormationSnapshot) else None
-        self._state_out, self._clock, self._applied_out = None, Clock(), None
         formation = isinstance(snap, FormationSnapshot)
         applied = {topics.thrust_applied(b): WrenchStamped for b in self.description.body_names} \
             if formation else {topics.RIGID_TORQUE_APPLIED: WrenchStamped}
         self._applied_pubs = {t: pub(m, t, qos.STREAM) for t, m in applied.items()}
+        self._applied: dict[str, bytes] = {}   # held for _flush_applied
+        followed = {*cv.snapshot_topics(self.description), *applied_topics(self.description)}
+        self._views = {p for t, p in (*self._state_pubs.items(), *self._applied_pubs.items()) if t not in followed}
+        self._held_thrust, self._last_unstretched = None, None   # for /formation/state
 
         self.manifests: dict[str, Manifest] = {}
         node.create_subscription(DiagnosticArray, topics.LOCKSTEP_READY, self._on_manifest, qos.LATCHED_READER)
@@ -112,13 +117,14 @@ class SimulatorLoop:
         self._publish_status(PAUSED if self.paused else RUNNING, self.sim.snapshot())
         try:
             self._await_manifests()
-            self._await_subscribers()
             self.collector = StepCollector({c: self._known_topics(self.manifests[c])
                                             for c in self.description.controllers})
+            self._await_subscribers()
             snap = self.sim.snapshot()
             wall0, t0 = time.monotonic(), snap.t
             while True:
                 self._publish_step(snap)
+                self._flush_applied()
                 if self.sim.done:
                     break
                 if self.pacing == LOCKSTEP:
@@ -131,7 +137,7 @@ class SimulatorLoop:
                     wall0, t0 = time.monotonic(), snap.t
                     continue
                 self.sim.apply(self._decode(replies))
-                self._publish_applied(snap)
+                self._hold_applied(snap)
                 snap = self.sim.advance()
                 self.stats.steps += 1
                 self._report_progress(snap, wall0)
@@ -156,23 +162,49 @@ class SimulatorLoop:
             print(f'PROGRESS {snap.step} {total} {self.stats.steps / max(now - wall0, 1e-9):.0f}', flush=True)
 
     def _publish_step(self, snap) -> None:
-        self._state_out = cv.state_messages(snap, self._state_out)
-        for topic, msg in self._state_out.items():
-            self.counter.publish(self._state_pubs[topic], msg)
-        self._clock.clock = to_stamp(snap.t)
-        self.counter.publish(self._clock_pub, self._clock)
-        if self._markers_pub is not None and snap.step % self.markers_every == 0:
+        """The snapshot the controllers wait for first; the views, /clock and markers (which no
+        controller needs to answer) after it, so they go out while the controllers compute."""
+        views = self._heard()
+        for topic, data in cv.state_wire(snap, self._held_thrust, self._reel_rate(snap), views).items():
+            self._publish(self._state_pubs[topic], data)
+        ns = seconds_to_ns(snap.t)
+        self.counter.publish(self._clock_pub, cdr.clock(ns))
+        self.own_clock.set(ns)
+        if (self._markers_pub is not None and snap.step % self.markers_every == 0
+                and self._markers_pub.get_subscription_count()):   # a view too, and costly to build
             self.counter.publish(self._markers_pub, formation_markers(snap))
 
-    def _publish_applied(self, snap) -> None:
+    def _heard(self) -> bool:
+        """Whether anyone subscribes to a view for tools: else they are not even encoded."""
+        return any(p.get_subscription_count() for p in self._views)
+
+    def _publish(self, publisher, data: bytes) -> None:
+        """Views for tools go out only while someone subscribes (each costs a DDS write, and
+        the same step is in /formation/state); everything else always."""
+        if publisher not in self._views or publisher.get_subscription_count():
+            self.counter.publish(publisher, data)
+
+    def _reel_rate(self, snap):
+        """Unstretched-length rate over the interval that ended at ``snap`` (None at step 0)."""
+        if not isinstance(snap, FormationSnapshot):
+            return None
+        last, self._last_unstretched = self._last_unstretched, snap.unstretched_length
+        return None if last is None or snap.step == 0 else (snap.unstretched_length - last) / self.sim.control_dt
+
+    def _hold_applied(self, snap) -> None:
+        """What is applied from ``snap`` on, stamped with it; published after the next step's
+        snapshot (``_flush_applied``), off the controllers' path, since only followers read it."""
         if isinstance(snap, FormationSnapshot):
-            self._applied_out = cv.wrench_messages(self.sim.applied_thrust, snap.t, self.description,
-                                                   topics.thrust_applied, self._applied_out)
+            self._held_thrust = self.sim.applied_thrust.copy()
+            self._applied = cv.wrench_wire(self._held_thrust, snap.t, self.description, topics.thrust_applied) \
+                if self._heard() else {}
         else:
-            previous = (self._applied_out or {}).get(topics.RIGID_TORQUE_APPLIED)
-            self._applied_out = {topics.RIGID_TORQUE_APPLIED: cv.torque_message(self.sim.torque, snap.t, previous)}
-        for topic, msg in self._applied_out.items():
-            self.counter.publish(self._applied_pubs[topic], msg)
+            self._applied = {topics.RIGID_TORQUE_APPLIED: cv.torque_wire(self.sim.torque, snap.t)}
+
+    def _flush_applied(self) -> None:
+        for topic, data in self._applied.items():
+            self._publish(self._applied_pubs[topic], data)
+        self._applied = {}
 
     def _warn_once(self, kind: str, text: str) -> None:
         if kind not in self._warned:
@@ -199,15 +231,21 @@ class SimulatorLoop:
     def _await_subscribers(self) -> None:
         """``followers`` (monitor, recorder) must hear step 0: transient-local history lives only
         as long as this process, and a short run can end before a late subscriber has joined.
-        State topics also have every controller; applied topics only the followers."""
-        n = self.followers
-        want = {p: n + len(self.description.controllers) for p in self._state_pubs.values()}
-        want.update({p: n for p in self._applied_pubs.values()})
-        if n and not self.waiter.spin_until(lambda: all(p.get_subscription_count() >= k for p, k in want.items()),
-                                            self.startup_timeout):
-            short = sorted(f'{p.topic_name} ({p.get_subscription_count()}/{k})' for p, k in want.items()
-                           if p.get_subscription_count() < k)
-            raise LockstepError(f'lockstep: followers missing on {short} within {self.startup_timeout} s')
+        Snapshot topics also have every controller; the views for tools (formation state and
+        thrust per body and tether) only the ``recorders``, who must also have subscribed to
+        every controller's command topics (beside this simulator) before a reply goes out."""
+        n, snapshot = self.followers, set(cv.snapshot_topics(self.description))
+        want = {p: self.recorders if p in self._views else n + len(self.description.controllers) * (t in snapshot)
+                for t, p in (*self._state_pubs.items(), *self._applied_pubs.items())}
+        commands = {t: 1 + self.recorders for t in self.collector.owner}
+        count = self.node.count_subscribers
+
+        def short() -> list[str]:
+            return sorted([f'{p.topic_name} ({p.get_subscription_count()}/{k})' for p, k in want.items()
+                           if p.get_subscription_count() < k]
+                          + [f'{t} ({count(t)}/{k})' for t, k in commands.items() if count(t) < k])
+        if n and not self.waiter.spin_until(lambda: not short(), self.startup_timeout):
+            raise LockstepError(f'lockstep: followers missing on {short()} within {self.startup_timeout} s')
 
     def _await_replies(self, snap) -> dict:
         self.collector.expect(seconds_to_ns(snap.t))
@@ -288,6 +326,7 @@ class SimulatorLoop:
         self._reset_requested = False
         self.sim.reset()
         self._latest.clear()
+        self._applied, self._held_thrust, self._last_unstretched = {}, None, None
         self.stats = RunStats(unknown_topics=self.stats.unknown_topics)   # the topics stay ignored
         return self.sim.snapshot()
 

@@ -1,0 +1,134 @@
+"""The contract's hot messages written straight to CDR bytes, as ``Publisher.publish`` takes them.
+
+Building an rclpy message object and converting it for publishing dominates a sender's cost
+per step (measured here: 20 us per Odometry object against 10 us for its bytes, and the
+sequence setters of JointState check every element in Python), so the simulator and the
+controllers publish the bytes these encoders write. Each encoder follows its ``.msg``
+definition field by field; tests check every one byte for byte against
+``rclpy.serialization.serialize_message`` of the same message object.
+
+Encoding: plain (XCDR1) little-endian CDR, the one ``tether_msgs_py.parts`` reads: the 4-byte
+encapsulation header 0x00 0x01 0x00 0x00, then each field aligned to its size relative to the
+end of that header; strings as uint32 length (with the NUL) + bytes + NUL; sequences as uint32
+count + elements.
+"""
+from __future__ import annotations
+
+import functools
+import struct
+from collections.abc import Sequence
+
+import numpy as np
+
+from tether_sim.core.timebase import NS_PER_S
+
+_ENCAPSULATION = b'\x00\x01\x00\x00'
+_ZERO_COVARIANCE = bytes(36 * 8)   # float64[36] left zero: the simulator's states are exact
+IDENTITY = (0.0, 0.0, 0.0, 1.0)
+ZERO3 = (0.0, 0.0, 0.0)
+
+
+class _Writer:
+    """Sequential CDR writer; ``bytes()`` of it is the serialized message."""
+
+    __slots__ = ('buf',)
+
+    def __init__(self):
+        self.buf = bytearray(_ENCAPSULATION)
+
+    def _align(self, n: int) -> None:
+        self.buf += bytes(-(len(self.buf) - 4) % n)
+
+    def u32(self, v: int) -> None:
+        self._align(4)
+        self.buf += struct.pack('<I', v)
+
+    def stamp(self, ns: int) -> None:
+        self._align(4)
+        sec, nanosec = divmod(ns, NS_PER_S)
+        self.buf += struct.pack('<iI', sec, nanosec)
+
+    def string(self, s: str) -> None:
+        data = s.encode()
+        self.u32(len(data) + 1)
+        self.buf += data + b'\x00'
+
+    def doubles(self, values) -> None:
+        self._align(8)
+        self.buf += struct.pack(f'<{len(values)}d', *values)
+
+    def raw_doubles(self, data: bytes) -> None:
+        """Already packed float64s (e.g. a zero covariance)."""
+        self._align(8)
+        self.buf += data
+
+    def double_seq(self, values) -> None:
+        self.u32(len(values))
+        if len(values):
+            self.raw_doubles(np.asarray(values, dtype='<f8').tobytes())
+
+    def header(self, ns: int, frame_id: str) -> None:
+        self.stamp(ns)
+        self.string(frame_id)
+
+    def __bytes__(self) -> bytes:
+        return bytes(self.buf)
+
+
+def odometry(ns: int, frame_id: str, child_frame_id: str, position, velocity,
+             quaternion=IDENTITY, omega=ZERO3) -> bytes:
+    """nav_msgs/Odometry: header, child_frame_id, pose (position, orientation, covariance),
+    twist (linear, angular, covariance); covariances zero."""
+    w = _Writer()
+    w.header(ns, frame_id)
+    w.string(child_frame_id)
+    w.doubles((*position, *quaternion))
+    w.raw_doubles(_ZERO_COVARIANCE)
+    w.doubles((*velocity, *omega))
+    w.raw_doubles(_ZERO_COVARIANCE)
+    return bytes(w)
+
+
+@functools.lru_cache(maxsize=256)
+def _after_stamp(frame_id: str, names: tuple[str, ...]) -> bytes:
+    """A JointState's frame_id and names, as they follow its stamp: the same every step."""
+    w = _Writer()
+    w.header(0, frame_id)
+    w.u32(len(names))
+    for name in names:
+        w.string(name)
+    return bytes(w.buf[12:])   # after the encapsulation header and the stamp
+
+
+def joint_state(ns: int, frame_id: str, names: Sequence[str], position=(), velocity=(), effort=()) -> bytes:
+    """sensor_msgs/JointState: header, name[], position[], velocity[], effort[]."""
+    w = _Writer()
+    w.stamp(ns)
+    w.buf += _after_stamp(frame_id, tuple(names))
+    w.double_seq(position)
+    w.double_seq(velocity)
+    w.double_seq(effort)
+    return bytes(w)
+
+
+def wrench_stamped(ns: int, frame_id: str, force=ZERO3, torque=ZERO3) -> bytes:
+    """geometry_msgs/WrenchStamped: header, wrench (force, torque)."""
+    w = _Writer()
+    w.header(ns, frame_id)
+    w.doubles((*force, *torque))
+    return bytes(w)
+
+
+def vector3_stamped(ns: int, frame_id: str, vector) -> bytes:
+    """geometry_msgs/Vector3Stamped: header, vector."""
+    w = _Writer()
+    w.header(ns, frame_id)
+    w.doubles(tuple(vector))
+    return bytes(w)
+
+
+def clock(ns: int) -> bytes:
+    """rosgraph_msgs/Clock: clock (builtin_interfaces/Time)."""
+    w = _Writer()
+    w.stamp(ns)
+    return bytes(w)
