@@ -233,10 +233,15 @@ class SimulatorLoop:
         as long as this process, and a short run can end before a late subscriber has joined.
         Snapshot topics also have every controller; the views for tools (formation state and
         thrust per body and tether) only the ``recorders``, who must also have subscribed to
-        every controller's command topics (beside this simulator) before a reply goes out."""
-        n, snapshot = self.followers, set(cv.snapshot_topics(self.description))
+        every controller's command topics (beside this simulator) before a reply goes out.
+        The description and status, already published, must also have been acknowledged by
+        everyone: a simulator killed at step 1 must not leave a recording without them."""
+        n, snapshot, everyone = self.followers, set(cv.snapshot_topics(self.description)), \
+            self.followers + len(self.description.controllers)
         want = {p: self.recorders if p in self._views else n + len(self.description.controllers) * (t in snapshot)
                 for t, p in (*self._state_pubs.items(), *self._applied_pubs.items())}
+        latched = (self._description_pub, self._status_pub)
+        want.update({p: everyone for p in latched})
         commands = {t: 1 + self.recorders for t in self.collector.owner}
         count = self.node.count_subscribers
 
@@ -246,6 +251,11 @@ class SimulatorLoop:
                           + [f'{t} ({count(t)}/{k})' for t, k in commands.items() if count(t) < k])
         if n and not self.waiter.spin_until(lambda: not short(), self.startup_timeout):
             raise LockstepError(f'lockstep: followers missing on {short()} within {self.startup_timeout} s')
+        timeout = Duration(seconds=self.startup_timeout)
+        unacked = [p.topic_name for p in latched if not p.wait_for_all_acked(timeout)]
+        if unacked:
+            raise LockstepError(f'lockstep: {unacked} not acknowledged by every subscriber '
+                                f'within {self.startup_timeout} s')
 
     def _await_replies(self, snap) -> dict:
         self.collector.expect(seconds_to_ns(snap.t))
