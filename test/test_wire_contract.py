@@ -117,6 +117,18 @@ def test_joint_state_in_another_order_is_reordered():
     assert_same_snapshot(cv.formation_snapshot(desc, received(msgs)), snap)
 
 
+def test_names_read_again_from_known_bytes_are_the_names_sent():
+    """The decoder recognises name blocks it parsed before; names that share a prefix, come
+    in another order or are cut short must still read as what was sent."""
+    def names_of(names):
+        return parts.decode(JointState, serialize_message(JointState(name=names))).name
+    for names in (['a', 'b'], ['a', 'b', 'c'], ['a'], ['b', 'a'], [], ['a', 'b'], ['ab']):
+        assert names_of(names) == tuple(names)
+    cut = serialize_message(JointState(name=['a', 'b', 'c']))
+    with pytest.raises(parts.MalformedMessage):
+        parts.decode(JointState, cut[:len(cut) - 30])
+
+
 @pytest.mark.parametrize('rotors', [0, 3])
 def test_rigid_body_snapshot_round_trips_exactly(rotors):
     snap = rigid_snapshot(rotors=rotors)

@@ -13,6 +13,7 @@ message objects, for code that wants to inspect or alter them.
 """
 from __future__ import annotations
 
+import functools
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -62,12 +63,23 @@ def as_messages(wire: Mapping[str, bytes], types: Mapping[str, type]) -> dict:
 
 def body_joint_names(body_names: Sequence[str]) -> tuple[str, ...]:
     """Each body as three prismatic joints along the eci axes: ``<body>/x``, ``/y``, ``/z``."""
-    return tuple(f'{b}/{axis}' for b in body_names for axis in 'xyz')
+    return _body_joint_names(tuple(body_names))
 
 
 def state_joint_names(body_names: Sequence[str], tether_names: Sequence[str]) -> tuple[str, ...]:
     """Joints of ``/formation/state``: the body joints, each tether, each tether's reel."""
-    return (*body_joint_names(body_names), *tether_names, *(f'{t}/reel' for t in tether_names))
+    return _state_joint_names(tuple(body_names), tuple(tether_names))
+
+
+# Built once per formation: every step's encode and decode asks for the same names.
+@functools.lru_cache(maxsize=32)
+def _body_joint_names(body_names: tuple[str, ...]) -> tuple[str, ...]:
+    return tuple(f'{b}/{axis}' for b in body_names for axis in 'xyz')
+
+
+@functools.lru_cache(maxsize=32)
+def _state_joint_names(body_names: tuple[str, ...], tether_names: tuple[str, ...]) -> tuple[str, ...]:
+    return (*_body_joint_names(body_names), *tether_names, *(f'{t}/reel' for t in tether_names))
 
 
 def formation_wire(snap: FormationSnapshot, held_thrust=None, reel_rate=None, views: bool = True) -> dict:
@@ -108,19 +120,18 @@ def formation_snapshot(description: Description, parts: Mapping) -> FormationSna
     names = description.tether_names
     n, m = len(description.body_names), len(names)
     joints = state_joint_names(description.body_names, names)
-    position, velocity = _ordered(state, joints, 'position'), _ordered(state, joints, 'velocity')
+    position, velocity, effort = (_ordered(state, joints, f) for f in ('position', 'velocity', 'effort'))
     length = _frozen(position[3 * n:3 * n + m])
     unstretched = _frozen(position[3 * n + m:])
     slack = length < unstretched
     slack.flags.writeable = False
     return FormationSnapshot(
         step=step_of(state.ns, description.control_dt), t=ns_to_seconds(state.ns),
-        body_names=tuple(description.body_names), tether_names=tuple(names),
-        tether_pairs=np.array(description.tether_pairs, dtype=int).reshape(m, 2),
-        masses=_frozen(description.masses),
+        body_names=description.body_names, tether_names=names,
+        tether_pairs=description.pair_array, masses=description.mass_array,
         position=_frozen(position[:3 * n], (n, 3)), velocity=_frozen(velocity[:3 * n], (n, 3)),
         tether_length=length, tether_rate=_frozen(velocity[3 * n:3 * n + m]),
-        tether_tension=_frozen(_ordered(state, joints, 'effort')[3 * n:3 * n + m]),
+        tether_tension=_frozen(effort[3 * n:3 * n + m]),
         tether_slack=slack, unstretched_length=unstretched)
 
 

@@ -7,6 +7,7 @@ exactly: Python writes the shortest repr that round-trips).
 """
 from __future__ import annotations
 
+import functools
 import json
 from dataclasses import dataclass, field
 
@@ -33,6 +34,16 @@ class Description:
         if self.kind not in (FORMATION, RIGID_BODY):
             raise ValueError(f'description kind must be {FORMATION!r} or {RIGID_BODY!r}, not {self.kind!r}')
 
+    @functools.cached_property
+    def pair_array(self) -> np.ndarray:
+        """``tether_pairs`` as a read-only (T, 2) int array, built once for every snapshot."""
+        return _read_only(np.array(self.tether_pairs, dtype=int).reshape(len(self.tether_names), 2))
+
+    @functools.cached_property
+    def mass_array(self) -> np.ndarray:
+        """``masses`` as a read-only (N,) array, built once for every snapshot."""
+        return _read_only(np.array(self.masses, dtype=float))
+
     @classmethod
     def of_formation(cls, snapshot, control_dt: float, controllers=(), scenario=None) -> Description:
         return cls(kind=FORMATION, control_dt=control_dt, controllers=tuple(controllers),
@@ -56,3 +67,8 @@ class Description:
             doc[key] = tuple(doc.get(key, ()))
         doc['tether_pairs'] = tuple(tuple(p) for p in doc.get('tether_pairs', ()))
         return cls(**doc)
+
+
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a.flags.writeable = False
+    return a

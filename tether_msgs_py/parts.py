@@ -76,6 +76,12 @@ def of_message(msg):
     raise TypeError(f'no part for {type(msg).__name__}')
 
 
+# Serialized name sequences already parsed -> their names, oldest first (a few per process:
+# the state a follower reads, the commands the simulator takes).
+_NAME_BLOCKS: dict[bytes, tuple] = {}
+_NAME_BLOCKS_KEPT = 8
+
+
 class _Reader:
     """Sequential CDR reader over one serialized message."""
 
@@ -106,6 +112,22 @@ class _Reader:
         s = self.buf[self.pos:self.pos + n - 1].decode()
         self.pos += n
         return s
+
+    def names(self) -> tuple:
+        """A string sequence. A sender repeats the same joint names every step, so the blocks
+        seen last are recognised byte for byte instead of parsed again (the count and every
+        length are inside the block, so a match reads exactly what parsing would)."""
+        self._align(4)
+        start = self.pos
+        for block, names in _NAME_BLOCKS.items():
+            if self.buf.startswith(block, start):
+                self.pos = start + len(block)
+                return names
+        names = tuple(self.string() for _ in range(self.u32()))
+        if len(_NAME_BLOCKS) >= _NAME_BLOCKS_KEPT:
+            del _NAME_BLOCKS[next(iter(_NAME_BLOCKS))]
+        _NAME_BLOCKS[bytes(self.buf[start:self.pos])] = names
+        return names
 
     def doubles(self, n: int) -> tuple:
         self._align(8)
@@ -139,8 +161,7 @@ def _odometry(r: _Reader) -> OdometryPart:
 
 def _joint_state(r: _Reader) -> JointPart:
     ns = r.header_ns()
-    names = tuple(r.string() for _ in range(r.u32()))
-    return JointPart(ns, names, r.double_seq(), r.double_seq(), r.double_seq())
+    return JointPart(ns, r.names(), r.double_seq(), r.double_seq(), r.double_seq())
 
 
 def _wrench(r: _Reader) -> WrenchPart:

@@ -38,13 +38,17 @@ class CommandGuard:
             self.flag('thrust_shape')
             return None
         a = a.reshape(n_bodies, 3).copy()
+        if np.isfinite(a).all():   # the usual case, checked at the cost of one array call
+            return a
         bad = ~np.isfinite(a).all(axis=1)
         self.flag('thrust_non_finite', int(bad.sum()))
         a[bad] = 0.0
         return a
 
     def clamp(self, thrust: np.ndarray, limit: float) -> np.ndarray:
-        mag = np.linalg.norm(thrust, axis=1)
+        mag = np.sqrt(np.vecdot(thrust, thrust))
+        if mag.max(initial=0.0) <= limit:
+            return thrust
         over = mag > limit
         self.flag('thrust_over_limit', int(over.sum()))
         thrust[over] *= (limit / mag[over])[:, None]

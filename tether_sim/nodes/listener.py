@@ -55,8 +55,8 @@ class SnapshotListener:
     def _on_state(self, topic, part) -> None:
         snap = (self.on_part or self.assembler.add)(topic, part)
         if snap is not None:
-            self.clock.set(part.ns)
             self.on_snapshot(snap)
+            self.clock.set(part.ns)   # after: a controller's reply is on the lockstep path, this is not
 
     def _on_status(self, msg) -> None:
         status = status_of(msg)

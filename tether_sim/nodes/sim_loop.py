@@ -43,6 +43,7 @@ from tether_sim.nodes.runtime import OwnClock, Waiter, subscribe_parts
 LOCKSTEP, REALTIME = 'lockstep', 'realtime'
 FINAL_ACK_TIMEOUT = Duration(seconds=2.0)   # a dead subscriber must not hold up the exit
 PROGRESS_EVERY_S = 2.0
+VIEW_CHECK_S = 0.1   # wall s between looks at who subscribes to the views for tools
 
 
 @dataclass
@@ -96,6 +97,7 @@ class SimulatorLoop:
         self._applied: dict[str, bytes] = {}   # held for _flush_applied
         followed = {*cv.snapshot_topics(self.description), *applied_topics(self.description)}
         self._views = {p for t, p in (*self._state_pubs.items(), *self._applied_pubs.items()) if t not in followed}
+        self._heard_views, self._views_checked = set(), float('-inf')   # see _heard
         self._held_thrust, self._last_unstretched = None, None   # for /formation/state
 
         self.manifests: dict[str, Manifest] = {}
@@ -175,13 +177,19 @@ class SimulatorLoop:
             self.counter.publish(self._markers_pub, formation_markers(snap))
 
     def _heard(self) -> bool:
-        """Whether anyone subscribes to a view for tools: else they are not even encoded."""
-        return any(p.get_subscription_count() for p in self._views)
+        """Whether anyone subscribes to a view for tools: else they are not even encoded.
+        Looked up at most every VIEW_CHECK_S of wall time (a call per view), so a tool that
+        subscribes mid-run gets the views from a step or so later."""
+        now = time.monotonic()
+        if now >= self._views_checked + VIEW_CHECK_S:
+            self._views_checked = now
+            self._heard_views = {p for p in self._views if p.get_subscription_count()}
+        return bool(self._heard_views)
 
     def _publish(self, publisher, data: bytes) -> None:
         """Views for tools go out only while someone subscribes (each costs a DDS write, and
         the same step is in /formation/state); everything else always."""
-        if publisher not in self._views or publisher.get_subscription_count():
+        if publisher not in self._views or publisher in self._heard_views:
             self.counter.publish(publisher, data)
 
     def _reel_rate(self, snap):
