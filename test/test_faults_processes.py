@@ -1,10 +1,11 @@
 """Process faults through `tether launch` (issue 8, items 4 and 6): a controller that crashes,
 hangs or is killed, the monitor, recorder or simulator killed, a full disk under the recorder,
 SIGINT and SIGTERM to the launcher. Every case: a message naming what failed, every process
-group gone, a non-zero exit, and a recording `tether analyze` reads as clearly partial.
+group gone, a non-zero exit, and a recording `tether analyze` reads as clearly partial. Also a
+simulator that finishes the run but does not exit: named and stopped, the recording whole.
 
-Faults are injected from outside production code: a test-only controller module
-(faulty_controller.py, started in the real one's place), or a signal / prlimit to a node's pid,
+Faults are injected from outside production code: a test-only node module
+(faulty_controller.py, faulty_simulator.py, started in the real one's place), or a signal / prlimit to a node's pid,
 which the test reads from ``Launch.nodes`` while ``run()`` supervises.
 """
 import os
@@ -135,6 +136,17 @@ def test_simulator_killed_mid_run_stops_the_followers_that_would_wait_forever(ca
     assert re.search(r'launch: stopping [a-z_, ]*: the simulator was killed, so no final status reached them', err)
     assert result.record_report['finished']          # the recorder still closed its file properly
     assert_partial_recording(capsys, tmp_path, "the run did not finish (the simulator's last status was 'running')")
+
+
+def test_simulator_that_does_not_exit_after_its_summary_is_stopped_and_named(capsys, tmp_path,
+                                                                            importable_test_modules):
+    launch, result = run_launch(tmp_path, node_modules={'simulator': 'faulty_simulator'})
+    err = capsys.readouterr().err
+    assert_failed_cleanly(launch, result, err, 'simulator', 'did not stop')
+    assert 'launch: the simulator printed its summary but had not exited' in err
+    assert launch.nodes['simulator'].proc.returncode == -signal.SIGKILL   # deaf to SIGINT and SIGTERM
+    assert result.summary is not None and result.simulator['steps'] == 2000   # the run itself finished
+    assert result.record_report['finished']
 
 
 def test_full_disk_under_the_recorder_is_reported_by_the_launcher(capsys, tmp_path):

@@ -41,6 +41,7 @@ NODE_MODULES = {
 }
 DOMAIN_IDS = range(150, 230)   # away from the tests' 100-120 and ROS defaults
 STOP_GRACE_S = 10.0
+EXIT_AFTER_SUMMARY_S = 5.0   # beyond the stop grace: teardown after the simulator's summary line
 EXIT_NODE_FAILED, EXIT_INTERRUPTED = 1, 130
 
 
@@ -226,12 +227,19 @@ class Launch:
         sim = self.nodes['simulator']
         failed = {}
         progress = _Progress(sim.log, enabled=not self.quiet)
+        summarized = None   # when the simulator's summary appeared: it should exit right after
         while sim.proc.poll() is None and self._stopping is None:
             progress.show()
             for name, node in self.nodes.items():
                 code = node.proc.poll()
                 if code is not None and name != 'simulator' and code != 0:
                     failed[name] = code
+            if summarized is None and self._simulator_summary() is not None:
+                summarized = time.monotonic()
+            if summarized is not None and time.monotonic() - summarized > self.stop_grace_s + EXIT_AFTER_SUMMARY_S:
+                self._say(f'the simulator printed its summary but had not exited '
+                          f'{self.stop_grace_s + EXIT_AFTER_SUMMARY_S:g} s later')
+                failed['simulator'] = None
             if failed:
                 break
             time.sleep(0.1)
