@@ -1,5 +1,6 @@
 """Isolation (issue 8, item 5): launches running at the same time on one machine each claim a
-ROS domain of their own, so they never see each other's traffic."""
+ROS domain of their own, so they never see each other's traffic; the nodes of a launcher that
+is killed hard stop themselves instead of running on among later launches."""
 import json
 import os
 import re
@@ -9,6 +10,7 @@ import sys
 import pytest
 
 from recording_procs import wait_until
+from tether_sim import cli
 from tether_sim.launch import DomainBusy, claim_domain_id
 from tether_sim.runner import run
 from tether_sim.scenario import load_scenario
@@ -60,22 +62,28 @@ def test_two_concurrent_launches_give_their_own_in_process_results(ros_processes
         assert not re.search('Traceback|error', procs[k].output)
 
 
-def test_nodes_of_a_launcher_killed_hard_keep_its_domain_claimed(ros_processes, monkeypatch):
+def test_nodes_of_a_launcher_killed_hard_stop_themselves_and_free_its_domain(ros_processes, monkeypatch,
+                                                                            tmp_path, capsys):
     ros_processes.env.pop('TETHER_DOMAIN_ID', None)
     ros_processes.env['TETHER_DOMAIN_IDS'] = POOL
-    proc = ros_processes.start('launch', sys.executable, '-m', 'tether_sim.cli', 'launch', 'half_spring_lp40')
+    record = tmp_path / 'run.mcap'
+    proc = ros_processes.start('launch', sys.executable, '-m', 'tether_sim.cli', 'launch', 'half_spring_lp40',
+                               '--record', str(record))
     domain = int(proc.wait_for_line(r'on ROS domain (\d+)').group(1))
     pids = [int(p) for p in re.findall(r'\(pid (\d+)\)', proc.wait_for_line('launch: started .*').group(0))]
-    proc.proc.send_signal(signal.SIGKILL)              # no supervisor left: its nodes run on, orphaned
+    wait_until(lambda: record.exists() and record.stat().st_size > 100_000, 'steps on disk')
+    proc.proc.send_signal(signal.SIGKILL)              # no supervisor left to stop its nodes ...
     proc.wait()
-    monkeypatch.setenv('TETHER_DOMAIN_ID', str(domain))
-    try:
-        with pytest.raises(DomainBusy):                # a new launch cannot land among them
-            claim_domain_id()
-    finally:
+    try:                                               # ... the kernel's SIGTERM does: they stop cleanly
         for pid in pids:
+            wait_until(lambda: not group_alive(pid), f'node group {pid} to end')
+    finally:
+        for pid in [p for p in pids if group_alive(p)]:
             os.killpg(pid, signal.SIGKILL)
-    for pid in pids:
-        wait_until(lambda: not group_alive(pid), f'node group {pid} to end')
-    _, lock = claim_domain_id()
+    monkeypatch.setenv('TETHER_DOMAIN_ID', str(domain))
+    _, lock = claim_domain_id()                        # the domain is free again
     lock.close()
+    capsys.readouterr()
+    assert cli.main(['analyze', str(record)]) == cli.EXIT_PARTIAL
+    err = capsys.readouterr().err
+    assert 'the run did not finish' in err and 'cut short' not in err   # the recorder finished its file

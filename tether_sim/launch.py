@@ -28,6 +28,7 @@ from pathlib import Path
 
 import yaml
 
+from tether_sim.nodes import launcher_death
 from tether_sim.scenario import Scenario, load_scenario
 
 NODE_MODULES = {
@@ -158,7 +159,7 @@ class Launch:
         self.modules = NODE_MODULES | (node_modules or {})
         self.domain_id, self._domain_lock = claim_domain_id()
         self.work = Path(tempfile.mkdtemp(prefix=f'tether_{scenario.name}_'))
-        self.env = isolated_env(self.domain_id, self.work / 'ros_log')
+        self.env = isolated_env(self.domain_id, self.work / 'ros_log') | {launcher_death.ENV: str(os.getpid())}
         self.scenario_file = self.work / f'{scenario.name}.yaml'   # the loader names a file's scenario by its stem
         self.scenario_file.write_text(yaml.safe_dump(scenario.data, sort_keys=False))
         self.nodes: dict[str, Node] = {}

@@ -29,6 +29,7 @@ from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityP
 from rclpy.signals import SignalHandlerOptions
 
 from tether_sim.nodes import published_counts
+from tether_sim.nodes.launcher_death import follow_launcher
 from tether_sim.nodes.runtime import Waiter
 from tether_sim.recording import msg_definitions, qos_yaml
 from tether_sim.recording.metadata import METADATA_NAME, recording_metadata
@@ -229,6 +230,7 @@ class _StopRequest:
 
 def main(args=None) -> int:
     stop = _StopRequest()
+    follow_launcher()   # after: its SIGTERM, if the launcher is already gone, must find the handler
     with rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO):
         try:
             node = Recorder()

@@ -24,6 +24,7 @@ from rclpy.time import Time
 
 from tether_msgs_py import parts
 from tether_msgs_py.lockstep import LockstepError
+from tether_sim.nodes.launcher_death import follow_launcher
 
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
 CLOCK_TOPIC = '/clock'
@@ -145,8 +146,10 @@ def _drain(sub: Subscription) -> None:
 def node_main(build: Callable[[], object], args: list[str] | None = None) -> int:
     """Process entry point: ``build()`` (called after rclpy.init) returns an object with
     ``.node`` and ``.run() -> int``. Ctrl-C and SIGTERM end it cleanly (exit 130, also when
-    the signal lands inside an rcl call, which then fails on the shut-down context); a
-    LockstepError is logged as the node's error and exits 1; the node is always destroyed."""
+    the signal lands inside an rcl call, which then fails on the shut-down context), and so
+    does the death of the launcher that started it (``launcher_death``); a LockstepError is
+    logged as the node's error and exits 1; the node is always destroyed."""
+    follow_launcher()
     try:
         with rclpy.init(args=args):
             runner = build()
