@@ -39,11 +39,20 @@ def test_complete_file_reads_fully(sample):
     assert recording.types['/sat1/odom'] == 'nav_msgs/msg/Odometry'
 
 
+def summary_start(data: bytes) -> int:
+    """Where the data section ends: the footer record (opcode 0x02, before the closing magic)
+    names the summary's offset. Serialized messages carry unwritten padding, so the sizes of
+    the compressed chunks, and with them this offset, vary from one sample to the next."""
+    footer = data[-8 - 29:-8]
+    assert footer[0] == 0x02
+    return int.from_bytes(footer[9:17], 'little')
+
+
 @pytest.mark.parametrize('fraction', [0.2, 0.5, 0.77, 0.9])
 def test_cut_short_file_yields_every_completed_chunk_and_says_so(sample, tmp_path, fraction):
     data = sample.read_bytes()
     cut = tmp_path / 'cut.mcap'
-    cut.write_bytes(data[:int(len(data) * fraction)])
+    cut.write_bytes(data[:int(summary_start(data) * fraction)])   # inside the messages
     with RecordingReader(cut) as reader:
         xs = [decoded.pose.pose.position.x for _, decoded in reader.decoded(['/sat1/odom'])]
         status = reader.status
