@@ -43,6 +43,17 @@ def test_tether_naming_missing_body():
     assert "formation.custom_tethers[0].between: 'ghost' is not a body" in str(e.value)
 
 
+@pytest.mark.parametrize('parent, problem', [
+    (True, "extends: True should be a preset name or a scenario file"),
+    ('', "extends: '' should be a preset name or a scenario file"),
+    ('no\x00such', "is neither a file nor a preset"),
+])
+def test_what_a_scenario_extends_must_name_a_preset_or_file(parent, problem):
+    with pytest.raises(ScenarioError) as e:
+        load_scenario({'extends': parent, 'duration': 10.0})
+    assert problem in str(e.value)
+
+
 def test_every_preset_validates():
     presets = list_presets()
     for name in ('free_flight_lp40', 'free_flight_lp25', 'free_flight_lp60', 'free_flight_lp70',

@@ -78,6 +78,8 @@ def _read_yaml(path: Path) -> dict:
         data = yaml_load(path.read_text())
     except yaml.YAMLError as e:
         raise ScenarioError([f'not valid YAML: {e}'], str(path)) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise ScenarioError([f'cannot read it as text: {e}'], str(path)) from None
     if data is None:
         return {}
     if not isinstance(data, dict):
@@ -87,8 +89,12 @@ def _read_yaml(path: Path) -> dict:
 
 def _locate(ref: str) -> Path:
     path = Path(ref)
-    if path.suffix in ('.yaml', '.yml') or path.exists():
-        if not path.exists():
+    try:
+        is_file = path.is_file()
+    except (OSError, ValueError):   # e.g. a NUL byte, or a name too long for the file system
+        is_file = False
+    if path.suffix in ('.yaml', '.yml') or is_file:
+        if not is_file:
             raise ScenarioError([f'no such file {ref!r}'], 'scenario')
         return path
     preset = presets_dir() / f'{ref}.yaml'
@@ -106,14 +112,18 @@ def deep_merge(base: dict, over: dict) -> dict:
 
 
 def _resolve_extends(path: Path, seen=()) -> dict:
-    data = _read_yaml(path)
+    return _with_parent(_read_yaml(path), str(path), seen)
+
+
+def _with_parent(data: dict, source: str, seen=()) -> dict:
+    """``data`` merged over the scenario its ``extends`` names (itself resolved), else as it is."""
     parent = data.get('extends')
     if parent is None:
         return data
-    if not isinstance(parent, str):
-        raise ScenarioError([f'extends: {parent!r} should be a preset name'], str(path))
+    if not isinstance(parent, str) or not parent.strip():
+        raise ScenarioError([f'extends: {parent!r} should be a preset name or a scenario file'], source)
     if parent in seen:
-        raise ScenarioError([f'extends: {parent!r} makes a cycle ({" -> ".join(seen)})'], str(path))
+        raise ScenarioError([f'extends: {parent!r} makes a cycle ({" -> ".join(seen)})'], source)
     base = _resolve_extends(_locate(parent), seen + (parent,))
     merged = deep_merge(base, {k: v for k, v in data.items() if k != 'extends'})
     merged.setdefault('description', data.get('description', ''))
@@ -161,9 +171,7 @@ def load_scenario(ref: str | dict, overrides=()) -> Scenario:
     if isinstance(ref, dict):
         name, source, raw = ref.get('name', 'inline'), 'inline', dict(ref)
         raw.pop('name', None)
-        if raw.get('extends'):
-            base = _resolve_extends(_locate(raw['extends']))
-            raw = deep_merge(base, {k: v for k, v in raw.items() if k != 'extends'})
+        raw = _with_parent(raw, source)
     else:
         path = _locate(ref)
         name, source, raw = path.stem, str(path), _resolve_extends(path)
