@@ -22,15 +22,12 @@ from tether_msgs_py.run_series import RunSeries, applied_topics
 from tether_sim.analysis.run_summary import RunMetrics
 from tether_sim.nodes.listener import SnapshotListener
 from tether_sim.nodes.published_counts import PublishedCounter
-from tether_sim.nodes.runtime import EXIT_FAILED, EXIT_OK, make_node, node_main, subscribe_parts
+from tether_sim.nodes.runtime import EXIT_FAILED, EXIT_OK, FOLLOWER_BATCH_S, make_node, node_main, subscribe_parts
 from tether_sim.outputs import save_series
 from tether_sim.scenario import load_scenario
 
 NODE_NAME = 'monitor'
 FINAL_WAIT_S = 10.0   # after the simulator's last word, for the last messages still in flight
-# Wall seconds between wakes: the monitor takes the steps queued meanwhile in one go, instead of
-# waking for every step on the cores the lockstep loop needs (STATE_DEPTH steps of headroom).
-BATCH_S = 0.01
 
 
 class Monitor:
@@ -40,7 +37,7 @@ class Monitor:
         self.period = p('metrics_period_s', 100.0).value
         self.summary_path = p('summary_path', '').value
         self.series_path = p('series_path', '').value
-        batch_s = p('batch_s', BATCH_S).value
+        batch_s = p('batch_s', FOLLOWER_BATCH_S).value
         self.run_series: RunSeries | None = None
         self._next_publish = 0.0
         self._metrics_pub = self.node.create_publisher(DiagnosticArray, topics.METRICS, qos.METRICS)

@@ -30,16 +30,13 @@ from rclpy.signals import SignalHandlerOptions
 
 from tether_sim.nodes import published_counts
 from tether_sim.nodes.launcher_death import follow_launcher
-from tether_sim.nodes.runtime import Waiter
+from tether_sim.nodes.runtime import FOLLOWER_BATCH_S, Waiter
 from tether_sim.recording import msg_definitions, qos_yaml
 from tether_sim.recording.metadata import METADATA_NAME, recording_metadata
 from tether_sim.recording.writer import DEFAULT_CHUNK_SIZE, RecordingWriter
 
 DISCOVERY_PERIOD_S = 0.1  # wall seconds between graph polls
 _IDLE_SPINS_TO_DRAIN = 3
-# Wall seconds between wakes: each wake takes every message queued on every topic (the Waiter),
-# so the recorder keeps up with the lockstep loop instead of taking one message per spin.
-BATCH_S = 0.01
 
 
 def request_qos(endpoints) -> QoSProfile:
@@ -243,7 +240,7 @@ def main(args=None) -> int:
             while not stop.requested and node.failure is None:
                 waiter.spin_once(0.05)
                 node.housekeeping()
-                time.sleep(BATCH_S)
+                time.sleep(FOLLOWER_BATCH_S)   # then the Waiter takes every queued message
             node.drain(waiter)
         except (KeyboardInterrupt, ExternalShutdownException):
             pass

@@ -28,6 +28,10 @@ from tether_sim.nodes.launcher_death import follow_launcher
 
 EXIT_OK, EXIT_FAILED, EXIT_INTERRUPTED = 0, 1, 130
 CLOCK_TOPIC = '/clock'
+# Wall seconds a follower off the lockstep path (monitor, recorder) sleeps between wakes, then
+# takes every message queued meanwhile (qos.STREAM_DEPTH steps of headroom): it does not wake
+# per step on the cores the lockstep loop needs.
+FOLLOWER_BATCH_S = 0.01
 
 
 def make_node(name: str, *, use_sim_time: bool) -> Node:
@@ -48,8 +52,8 @@ class OwnClock:
 
     def __init__(self, node: Node):
         self._clock = node.get_clock() if node.get_parameter('use_sim_time').value else None
-        for sub in list(node.subscriptions):
-            if self._clock is not None and sub.topic_name == CLOCK_TOPIC:
+        if self._clock is not None:
+            for sub in [s for s in node.subscriptions if s.topic_name == CLOCK_TOPIC]:
                 node.destroy_subscription(sub)
 
     def set(self, ns: int) -> None:

@@ -244,9 +244,9 @@ class SimulatorLoop:
         every controller's command topics (beside this simulator) before a reply goes out.
         The description and status, already published, must also have been acknowledged by
         everyone: a simulator killed at step 1 must not leave a recording without them."""
-        n, snapshot, everyone = self.followers, set(cv.snapshot_topics(self.description)), \
-            self.followers + len(self.description.controllers)
-        want = {p: self.recorders if p in self._views else n + len(self.description.controllers) * (t in snapshot)
+        n, everyone = self.followers, self.followers + len(self.description.controllers)
+        snapshot = set(cv.snapshot_topics(self.description))
+        want = {p: self.recorders if p in self._views else everyone if t in snapshot else n
                 for t, p in (*self._state_pubs.items(), *self._applied_pubs.items())}
         latched = (self._description_pub, self._status_pub)
         want.update({p: everyone for p in latched})
