@@ -29,7 +29,9 @@ def test_lockstep_equals_in_process_run_bit_for_bit_every_time(ros_processes):
     for _ in range(2):
         monitor = ros_processes.python('monitor', TOY, 'monitor')
         controller = ros_processes.python('controller', TOY, 'controller')
-        sim = ros_processes.python('sim', TOY, 'sim', '--steps', str(steps))
+        # The monitor must hear step 0, as the launcher's followers do: a 300-step run can be
+        # over before a monitor that only just started has discovered the simulator.
+        sim = ros_processes.python('sim', TOY, 'sim', '--steps', str(steps), '--followers', '1')
         got = result(sim, 'SIM_RESULT')
         assert sim.wait() == 0 and controller.wait() == 0 and monitor.wait() == 0
         stats = got['stats']

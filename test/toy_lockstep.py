@@ -96,6 +96,7 @@ def main(argv=None) -> int:
     p.add_argument('--startup-timeout', type=float, default=30.0)
     p.add_argument('--die-at-step', type=int, default=-1)
     p.add_argument('--paused', action='store_true')
+    p.add_argument('--followers', type=int, default=0, help='monitors the sim waits for before step 0')
     a = p.parse_args(argv)
     controllers = tuple(c for c in a.controllers.split(',') if c)
 
@@ -118,7 +119,7 @@ def main(argv=None) -> int:
                 self.sim = ToyFormation(a.steps, controllers)
                 self.loop = SimulatorLoop(self.node, self.sim, controllers, pacing=a.pacing, rate=a.rate,
                                           step_timeout=a.step_timeout, startup_timeout=a.startup_timeout,
-                                          start_paused=a.paused)
+                                          start_paused=a.paused, followers=a.followers)
 
             def run(self):
                 print('SIM_READY', flush=True)
