@@ -107,7 +107,7 @@ def test_quaternions_are_unit_and_match_their_matrices():
     sim, desc = advanced('tethers_lp40', 4)
     for t in (*dynamic_transforms('formation', sim.snapshot()), *static_transforms(cone_angle(desc))):
         assert np.linalg.norm(t.rotation) == pytest.approx(1.0, abs=1e-15)
-        np.testing.assert_allclose(Rotation.from_quat(t.rotation).as_matrix(), matrix(t)[:3, :3], atol=0)
+        np.testing.assert_allclose(Rotation.from_quat(t.rotation).as_matrix(), matrix(t)[:3, :3], rtol=0, atol=1e-15)
 
 
 def test_markers_are_in_the_orbit_frame_around_the_origin():

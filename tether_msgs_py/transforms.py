@@ -14,7 +14,8 @@ quaternion (x, y, z, w) turning child coordinates into parent coordinates.
 * ``eci -> <body>`` for each satellite: its position, identity rotation (a point mass has
   no attitude, docs/interfaces.md); ``eci -> rigid_body``: CoM and attitude of the rigid body.
 
-Pure (numpy, scipy): the simulator publishes these, the viewer and the tests compute them.
+Pure (numpy; no scipy, whose import would add 0.3 s to every simulator and viewer start): the
+simulator publishes these, the viewer and the tests compute them.
 """
 from __future__ import annotations
 
@@ -22,7 +23,6 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from tether_sim.core.frames import strobo_from_orbit
 from tether_sim.core.metrics import relative_motion
@@ -113,9 +113,17 @@ def dynamic_transforms(kind: str, snap) -> list[Transform]:
     return DYNAMIC[kind](snap)
 
 
+def rotation_matrix(q) -> np.ndarray:
+    """The rotation matrix of a quaternion (x, y, z, w), normalised first as tf2 does."""
+    x, y, z, w = np.asarray(q, dtype=float) / np.linalg.norm(q)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
 def matrix(transform: Transform) -> np.ndarray:
     """4x4 homogeneous parent-from-child matrix of a transform."""
     m = np.eye(4)
-    m[:3, :3] = Rotation.from_quat(transform.rotation).as_matrix()
+    m[:3, :3] = rotation_matrix(transform.rotation)
     m[:3, 3] = transform.translation
     return m

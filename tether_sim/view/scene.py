@@ -18,13 +18,13 @@ import numpy as np
 from foxglove.messages import (ArrowPrimitive, Color, CylinderPrimitive, KeyValuePair, LinePrimitive,
                                LinePrimitiveLineType, Point3, Pose, Quaternion, SceneEntity, SceneUpdate,
                                SpherePrimitive, TextPrimitive, Timestamp, Vector3)
-from scipy.spatial.transform import Rotation
 
 from tether_sim.core.frames import orbit_frame, strobo_from_orbit
 from tether_sim.core.metrics import orbit_and_strobo, tether_points
 from tether_sim.core.snapshot import FormationSnapshot, RigidBodySnapshot
 from tether_sim.core.timebase import NS_PER_S, seconds_to_ns
 from tether_msgs_py.topics import FRAME_STROBO
+from tether_msgs_py.transforms import rotation_matrix
 from tether_msgs_py.description import FORMATION, RIGID_BODY
 
 TAUT = Color(r=0.1, g=0.8, b=0.2, a=1.0)     # as the markers (tether_msgs_py.markers)
@@ -61,7 +61,8 @@ def _x_towards(u: np.ndarray) -> tuple:
     s, c = np.linalg.norm(axis), u[0]
     if s < 1e-12:
         return (0.0, 0.0, 0.0, 1.0) if c > 0 else (0.0, 0.0, 1.0, 0.0)
-    return tuple(Rotation.from_rotvec(axis / s * math.atan2(s, c)).as_quat())
+    half = 0.5 * math.atan2(s, c)   # about axis / s by the angle between +x and u
+    return (*(axis / s * math.sin(half)).tolist(), math.cos(half))
 
 
 def _arrow(direction, length: float, color: Color) -> ArrowPrimitive:
@@ -118,7 +119,7 @@ def _tether_lines(snap: FormationSnapshot, beta0: float, thickness: float) -> li
 def rigid_body_scene(snap: RigidBodySnapshot, beta0: float) -> SceneUpdate:
     """Body axes and H of a rigid body, in strobo coordinates (C^si = C^se C^ei)."""
     c_si = strobo_from_orbit(beta0) @ orbit_frame(snap.position, snap.velocity)
-    axes = c_si @ Rotation.from_quat(snap.quaternion_ib).as_matrix()   # columns: body axes in strobo
+    axes = c_si @ rotation_matrix(snap.quaternion_ib)   # columns: body axes in strobo
     stamp = Timestamp(*divmod(seconds_to_ns(snap.t), NS_PER_S))
     h_s = c_si @ np.asarray(snap.angular_momentum)
     return SceneUpdate(entities=[
