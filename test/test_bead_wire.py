@@ -13,12 +13,11 @@ from test_wire_contract import assert_same_snapshot, received
 from tether_msgs_py import conversions as cv, topics
 from tether_msgs_py.assembler import SnapshotAssembler
 from tether_msgs_py.description import Description
-from tether_msgs_py.markers import formation_markers
 from tether_sim import cli
 from tether_sim.core.frames import orbit_frame, to_frame
 from tether_sim.core.metrics import SHAPE_METRICS, relative_motion
 from tether_sim.postprocess.recording import read_recording
-from wire_fixtures import CONTROL_DT, TETHERS, describe, formation_snapshot, state_messages
+from wire_fixtures import CONTROL_DT, TETHERS, decoded_markers, describe, formation_snapshot, state_messages
 
 BEADS = 2
 
@@ -92,7 +91,7 @@ def test_without_beads_the_wire_and_the_description_are_unchanged():
 
 def test_markers_draw_each_beaded_tether_as_a_strip_through_its_beads_in_the_orbit_frame():
     snap = beaded_snapshot()
-    bodies, *tethers = formation_markers(snap).markers
+    bodies, *tethers = decoded_markers(snap)
     assert [m.type for m in tethers] == [Marker.LINE_STRIP] * len(TETHERS)
     assert [m.id for m in tethers] == [1, 2, 3] and {m.header.frame_id for m in tethers} == {'orbit'}
     r_com, v_com, _, _ = relative_motion(snap)
@@ -102,7 +101,7 @@ def test_markers_draw_each_beaded_tether_as_a_strip_through_its_beads_in_the_orb
         ends = np.array([(p.x, p.y, p.z) for p in (bodies.points[i], bodies.points[j])])
         np.testing.assert_array_equal(xyz[[0, -1]], ends)
         np.testing.assert_allclose(xyz[1:-1], to_frame(c_ei, snap.bead_position[k] - r_com), rtol=0, atol=1e-6)
-    massless = formation_markers(formation_snapshot()).markers
+    massless = decoded_markers(formation_snapshot())
     assert [m.type for m in massless] == [Marker.SPHERE_LIST, Marker.LINE_LIST]
 
 

@@ -14,7 +14,7 @@ from tether_sim.scenario import load_scenario
 from tether_sim.scenario.build import build_formation
 from tether_msgs_py import cdr, topics
 from tether_msgs_py.description import Description
-from tether_msgs_py.markers import formation_markers
+from wire_fixtures import decoded_markers
 from tether_msgs_py.transforms import (cone_angle, dynamic_transforms, matrix, orbit_axes, quaternion,
                                       static_transforms)
 from wire_fixtures import rigid_snapshot
@@ -113,7 +113,7 @@ def test_quaternions_are_unit_and_match_their_matrices():
 def test_markers_are_in_the_orbit_frame_around_the_origin():
     sim, _ = advanced('tethers_lp40', 3)
     snap = sim.snapshot()
-    bodies = formation_markers(snap).markers[0]
+    bodies = decoded_markers(snap)[0]
     assert bodies.header.frame_id == topics.FRAME_ORBIT
     points = np.array([[p.x, p.y, p.z] for p in bodies.points])
     r_e, _, _ = orbit_and_strobo(snap, 0.0)

@@ -1,4 +1,6 @@
 """The wire contract without a ROS graph: exact round trips, stamps, names, manifests."""
+import dataclasses
+
 import numpy as np
 import pytest
 from rclpy.serialization import deserialize_message, serialize_message
@@ -10,11 +12,12 @@ from tether_msgs_py import cdr, conversions as cv, parts, topics
 from tether_msgs_py.description import Description
 from tether_msgs_py.lockstep import FAILED, Manifest, status_message, status_of
 from tether_msgs_py.markers import SLACK, TAUT, formation_markers
+from visualization_msgs.msg import MarkerArray
 from tether_msgs_py.metrics import metric_messages, metrics_from_message, metrics_message
 from tether_msgs_py.stamps import (seconds_to_ns, stamp_ns, stamp_seconds, step_of, step_time,
                                    to_stamp)
-from wire_fixtures import (CONTROL_DT, TETHERS as TETHER_NAMES, command_messages, describe, formation_snapshot,
-                           rigid_snapshot, state_messages, wire_of)
+from wire_fixtures import (CONTROL_DT, TETHERS as TETHER_NAMES, command_messages, decoded_markers, describe,
+                           formation_snapshot, rigid_snapshot, state_messages, wire_of)
 
 
 def assert_same_snapshot(a, b):
@@ -204,10 +207,23 @@ def test_reel_command_without_positions_is_rejected():
 
 def test_markers_tell_taut_from_slack():
     snap = formation_snapshot()
-    lines = formation_markers(snap).markers[1]
+    lines = decoded_markers(snap)[1]
     assert len(lines.points) == 2 * len(snap.tether_names)
-    assert lines.colors[0::2] == [SLACK if s else TAUT for s in snap.tether_slack]
+    rgba = [tuple(np.float32((c.r, c.g, c.b, c.a))) for c in lines.colors]
+    assert rgba[0::2] == [tuple(np.float32(SLACK if s else TAUT)) for s in snap.tether_slack]
     assert SLACK != TAUT
+
+
+@pytest.mark.parametrize('slack', [(False, True, False), (True, True, True)])
+def test_marker_bytes_are_what_rclpy_serializes(slack):
+    """As for the state topics: rclpy's bytes of the decoded MarkerArray are ours but for
+    padding and its tail."""
+    snap = formation_snapshot()
+    snap = dataclasses.replace(snap, tether_slack=np.array(slack))
+    data = formation_markers(snap)
+    theirs = serialize_message(deserialize_message(data, MarkerArray))
+    assert 0 <= len(theirs) - len(data) <= 16
+    assert all(data[i] == 0 for i, (a, b) in enumerate(zip(theirs, data)) if a != b)
 
 
 def test_metrics_round_trip_and_have_plot_topics():

@@ -61,3 +61,10 @@ def state_messages(snap, previous=None, held=None, control_dt=CONTROL_DT) -> dic
 def command_messages(command, t: float, description: Description, outputs) -> dict:
     """A controller's reply as message objects (``conversions.command_wire``)."""
     return as_messages(cv.command_wire(command, t, description, outputs), cv.command_types(description, outputs))
+
+
+def decoded_markers(snap) -> list:
+    """The Marker objects of a snapshot's MarkerArray bytes (tether_msgs_py.markers)."""
+    from visualization_msgs.msg import MarkerArray
+    from tether_msgs_py.markers import formation_markers
+    return deserialize_message(formation_markers(snap), MarkerArray).markers

@@ -17,6 +17,7 @@ from __future__ import annotations
 import functools
 import struct
 from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -52,6 +53,14 @@ class _Writer:
         data = s.encode()
         self.u32(len(data) + 1)
         self.buf += data + b'\x00'
+
+    def i32s(self, *values: int) -> None:
+        self._align(4)
+        self.buf += struct.pack(f'<{len(values)}i', *values)
+
+    def floats(self, values) -> None:
+        self._align(4)
+        self.buf += struct.pack(f'<{len(values)}f', *values)
 
     def doubles(self, values) -> None:
         self._align(8)
@@ -145,3 +154,68 @@ def tf_message(ns: int, transforms) -> bytes:
         w.string(t.child)
         w.doubles((*t.translation, *t.rotation))
     return bytes(w)
+
+
+class Marker(NamedTuple):
+    """The visualization_msgs/Marker fields a 3-D view sets; the rest are left at their
+    defaults (pose the identity, no lifetime, texture, text or mesh). ``points`` (N, 3) m,
+    ``colors`` (r, g, b, a) per point or empty, ``color`` the marker's own."""
+    ns: str
+    id: int
+    type: int
+    scale: tuple
+    color: tuple
+    points: np.ndarray
+    colors: Sequence[tuple] = ()
+
+
+# A Marker's fields from pose on that a view leaves at their defaults: pose = identity
+_IDENTITY_POSE = struct.pack('<7d', 0.0, 0.0, 0.0, *IDENTITY)
+
+
+def marker_array(stamp_ns: int, frame_id: str, markers: Sequence[Marker]) -> bytes:
+    """visualization_msgs/MarkerArray of ``markers``, each with header (stamp_ns, frame_id) and
+    action ADD (0). Field order as in Marker.msg (ROS 2 Jazzy on): header, ns, id, type,
+    action, pose, scale, color, lifetime, frame_locked, points[], colors[], texture_resource,
+    texture (sensor_msgs/CompressedImage), uv_coordinates[], text, mesh_resource, mesh_file
+    (visualization_msgs/MeshFile), mesh_use_embedded_materials."""
+    w = _Writer()
+    w.u32(len(markers))
+    for m in markers:
+        w.header(stamp_ns, frame_id)
+        w.string(m.ns)
+        w.i32s(m.id, m.type, 0)
+        w.raw_doubles(_IDENTITY_POSE)
+        w.doubles(tuple(m.scale))
+        w.floats(tuple(m.color))
+        w.i32s(0, 0)                 # lifetime
+        w.buf += b'\x00'              # frame_locked
+        points = np.asarray(m.points, dtype='<f8').reshape(-1, 3)
+        w.u32(len(points))
+        if len(points):
+            w.raw_doubles(points.tobytes())
+        w.u32(len(m.colors))
+        if len(m.colors):
+            w.floats([c for color in m.colors for c in color])
+        w.buf += _MARKER_TAIL        # after colors[]: 4-aligned, so its padding never changes
+    return bytes(w)
+
+
+def _marker_tail() -> bytes:
+    """texture_resource, texture (header, format, data[]), uv_coordinates[], text,
+    mesh_resource, mesh_file (filename, data[]), mesh_use_embedded_materials: all empty."""
+    w = _Writer()
+    w.string('')
+    w.header(0, '')
+    w.string('')
+    w.u32(0)
+    w.u32(0)
+    w.string('')
+    w.string('')
+    w.string('')
+    w.u32(0)
+    w.buf += b'\x00'
+    return bytes(w.buf[len(_ENCAPSULATION):])
+
+
+_MARKER_TAIL = _marker_tail()

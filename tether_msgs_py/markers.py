@@ -1,23 +1,25 @@
 """3-D view of a formation: bodies as spheres, tethers as lines coloured taut or slack (a
-lumped-mass tether as a line strip through its beads)."""
+lumped-mass tether as a line strip through its beads), as visualization_msgs/MarkerArray CDR
+bytes (``cdr.marker_array``: measured 0.6 ms a step for the message objects and their
+serialization, which the simulator's views pay every views step of a recording)."""
 from __future__ import annotations
 
 import numpy as np
-from geometry_msgs.msg import Point
-from std_msgs.msg import ColorRGBA
-from visualization_msgs.msg import Marker, MarkerArray
 
 from tether_sim.core.frames import orbit_frame, to_frame
 from tether_sim.core.metrics import relative_motion
-from tether_msgs_py.stamps import stamp_headers
+from tether_msgs_py import cdr
+from tether_msgs_py.stamps import seconds_to_ns
 from tether_msgs_py.topics import FRAME_ORBIT
 
-TAUT = ColorRGBA(r=0.1, g=0.8, b=0.2, a=1.0)    # green
-SLACK = ColorRGBA(r=1.0, g=0.55, b=0.0, a=1.0)  # orange
-BODY = ColorRGBA(r=0.3, g=0.6, b=1.0, a=1.0)
+# visualization_msgs/Marker types
+LINE_STRIP, LINE_LIST, SPHERE_LIST = 4, 5, 7
+TAUT = (0.1, 0.8, 0.2, 1.0)    # green (r, g, b, a)
+SLACK = (1.0, 0.55, 0.0, 1.0)  # orange
+BODY = (0.3, 0.6, 1.0, 1.0)
 
 
-def formation_markers(snap) -> MarkerArray:
+def formation_markers(snap) -> bytes:
     """Markers in the orbit frame (origin the CoM, eq 5.67), m: a 3-D panel showing ``orbit``
     or ``strobo`` (via /tf_static) has the formation at its origin. Sizes scale with the
     formation so a 10 km ring and a 100 m pair both show; colours are per line vertex so one
@@ -25,30 +27,19 @@ def formation_markers(snap) -> MarkerArray:
     its own LINE_STRIP (ids 1, 2, ...) from its first body through its beads to its second."""
     r_com, v_com, r, _ = relative_motion(snap)
     c_ei = orbit_frame(r_com, v_com)
-    points = _points(to_frame(c_ei, r))
+    points = to_frame(c_ei, r)
     span = float(np.max(snap.tether_length)) if len(snap.tether_length) else 1.0
-    bodies = Marker(ns='bodies', id=0, type=Marker.SPHERE_LIST, action=Marker.ADD,
-                    points=points, color=BODY)
-    bodies.scale.x = bodies.scale.y = bodies.scale.z = 0.03 * span
-    pairs = np.asarray(snap.tether_pairs)
+    size, width = 0.03 * span, (0.005 * span, 0.0, 0.0)   # a line's width is its scale.x
+    markers = [cdr.Marker('bodies', 0, SPHERE_LIST, (size,) * 3, BODY, points)]
+    pairs = np.asarray(snap.tether_pairs, dtype=int).reshape(-1, 2)
+    colors = [SLACK if slack else TAUT for slack in snap.tether_slack]
     if snap.bead_position is None:
-        tethers = [Marker(ns='tethers', id=1, type=Marker.LINE_LIST, action=Marker.ADD)]
-        for (i, j), slack in zip(pairs, snap.tether_slack):
-            tethers[0].points += [points[i], points[j]]
-            tethers[0].colors += [SLACK if slack else TAUT] * 2
+        markers.append(cdr.Marker('tethers', 1, LINE_LIST, width, (0.0, 0.0, 0.0, 0.0), points[pairs.ravel()],
+                                  [c for c in colors for _ in range(2)]))
     else:
         beads = snap.bead_position
         beads = to_frame(c_ei, beads.reshape(-1, 3) - r_com).reshape(beads.shape)
-        tethers = [Marker(ns='tethers', id=1 + k, type=Marker.LINE_STRIP, action=Marker.ADD,
-                          points=[points[i], *_points(beads[k]), points[j]], color=SLACK if slack else TAUT)
-                   for k, ((i, j), slack) in enumerate(zip(pairs, snap.tether_slack))]
-    for m in tethers:
-        m.scale.x = 0.005 * span
-    for m in (bodies, *tethers):
-        m.pose.orientation.w = 1.0
-    stamp_headers((bodies, *tethers), snap.t, FRAME_ORBIT)
-    return MarkerArray(markers=[bodies, *tethers])
-
-
-def _points(xyz) -> list[Point]:
-    return [Point(x=float(x), y=float(y), z=float(z)) for x, y, z in xyz]
+        markers += [cdr.Marker('tethers', 1 + k, LINE_STRIP, width, color,
+                               np.vstack([points[i], beads[k], points[j]]))
+                    for k, ((i, j), color) in enumerate(zip(pairs, colors))]
+    return cdr.marker_array(seconds_to_ns(snap.t), FRAME_ORBIT, markers)
