@@ -4,7 +4,8 @@ Finds topics by polling the graph, as the recorder does, and advertises each one
 ros2msg schema; it reads a topic only while a Foxglove client subscribes to it (as
 foxglove_bridge does), so an unwatched viewer costs the run nothing and the simulator's views
 stay unpublished. It also serves the 3-D scene and plot values (``tether_sim.view``), built
-from the run's snapshot topics, and the sim time (docs/live_view.md).
+from the run's snapshot topics, and the sim time (docs/live_view.md): those it reads while any
+client subscribes to anything.
 
 It never holds a run back: its subscriptions are best effort with a history of one message
 (the contract's latched topics: reliable, transient local, so a late viewer still gets the
@@ -16,12 +17,14 @@ run with a viewer and any client equals the run without (tested), and a client t
 reading costs memory up to its outbox only.
 
 Parameters: ``host`` (default 127.0.0.1: loopback only), ``port`` (8765), ``max_rate`` (Hz,
-30), ``backlog`` (messages per client, 1024). A port already taken is an error naming it
+30), ``backlog`` (messages per client, 1024), ``nice`` (the CPU priority it lowers itself by,
+10; 0 keeps the launcher's). A port already taken is an error naming it
 (exit 1). At exit (SIGINT/SIGTERM) it prints ``VIEWER_SUMMARY {topic: {forwarded, dropped}}``.
 """
 from __future__ import annotations
 
 import json
+import os
 import sys
 import time
 
@@ -41,6 +44,10 @@ from tether_sim.view.server import (DEFAULT_BACKLOG, DEFAULT_HOST, DEFAULT_MAX_R
 NODE_NAME = 'viewer'
 DISCOVERY_PERIOD_S = 0.5   # wall s between graph polls and subscription updates
 READY_LINE = 'VIEWER serving'
+# CPU priority the viewer drops to (nice increment). It never holds a run back by protocol (best
+# effort, newest only); this keeps its Python off the cores the lockstep exchange needs
+# (measured on 2 cores: a stalled client on every channel cost the run 15-19% at 0, 11-13% at 10).
+DEFAULT_NICE = 10
 
 NEWEST = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.BEST_EFFORT,
                     durability=DurabilityPolicy.VOLATILE)
@@ -67,6 +74,11 @@ class Viewer:
         self.node = make_node(NODE_NAME, use_sim_time=True)
         p = self.node.declare_parameter
         host, port = p('host', DEFAULT_HOST).value, p('port', DEFAULT_PORT).value
+        nice = p('nice', DEFAULT_NICE).value
+        if not isinstance(nice, int) or not 0 <= nice <= 19:
+            self.node.destroy_node()
+            raise SystemExit(f'error: viewer: parameter nice: {nice!r}; allowed: a whole number 0-19')
+        os.nice(nice)   # a tool: on a machine the run fills, the lockstep processes come first
         try:
             self.view = ViewServer(host, port, max_rate=p('max_rate', DEFAULT_MAX_RATE).value,
                                    backlog=p('backlog', DEFAULT_BACKLOG).value)
@@ -91,11 +103,21 @@ class Viewer:
         if description == self.view.description:
             return
         self.view.set_description(description)
-        parts = self.view.snapshot_topics
-        for sub in self._steps.values():        # a new run on this graph
+        self._read_steps(False)   # a new run on this graph: its steps are read from the next discovery on
+        self._next_discovery = 0.0
+
+    def _read_steps(self, wanted: bool) -> None:
+        """Read the snapshot topics (one reader per topic, also the one that forwards it) while any
+        client subscribes to anything (they carry the scene and the sim time every channel is
+        stamped with), else not at all: each is a DDS delivery per step for the simulator
+        (measured: a viewer reading them with no client connected cost the run 13%)."""
+        parts = self.view.snapshot_topics if wanted else {}
+        if set(parts) == set(self._steps):
+            return
+        for sub in self._steps.values():
             self.node.destroy_subscription(sub)
         self._steps = {}
-        for topic, msg_type in parts.items():   # one reader per topic: also the one that forwards it
+        for topic, msg_type in parts.items():
             if topic in self._subscriptions:
                 self.node.destroy_subscription(self._subscriptions.pop(topic))
             self._steps[topic] = self.node.create_subscription(
@@ -146,6 +168,7 @@ class Viewer:
         for topic in wanted - self._forwarded:   # count gaps from the first message it forwards
             self._sequence = {k: n for k, n in self._sequence.items() if k[0] != topic}
         self._forwarded = wanted
+        self._read_steps(bool(self.view.subscriptions.topics()))
         for topic in set(self._subscriptions) - wanted:
             self.node.destroy_subscription(self._subscriptions.pop(topic))
         for topic in wanted - set(self._subscriptions) - set(self._steps) - {topics.CLOCK}:

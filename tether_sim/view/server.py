@@ -189,12 +189,13 @@ class ViewServer:
             self.forwarded[topic] += 1
         self._pending.clear()
         step, self._complete = self._complete, None
-        if step is not None and (snap := self._decode(step)) is not None:
+        kind = self.description.kind if self.description is not None else None
+        scene, plot = self._scene.has_sinks(), kind in PLOTS and self._plot.has_sinks()
+        if step is not None and (scene or plot) and (snap := self._decode(step)) is not None:
             ns = seconds_to_ns(snap.t)
-            kind = self.description.kind
-            if self._scene.has_sinks():
+            if scene:
                 self._scene.log(SCENES[kind](snap, self._beta0), log_time=ns)
-            if kind in PLOTS and self._plot.has_sinks():
+            if plot:
                 self._plot.log(json.dumps(PLOTS[kind](snap, self._beta0)).encode(), log_time=ns)
         if self._time_ns is not None:
             self.server.broadcast_time(self._time_ns)
