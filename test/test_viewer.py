@@ -4,6 +4,7 @@ import json
 import os
 import signal
 import socket
+import sys
 import threading
 import time
 
@@ -290,3 +291,21 @@ def test_viewer_killed_mid_run_does_not_stop_the_run(tmp_path):
     assert killed_mid_run.is_set()
     assert launch.nodes['viewer'].proc.returncode == -signal.SIGKILL
     assert_same_series(wire_series(result), run(load_scenario(SCENARIO, overrides)).series)
+
+
+def test_a_viewer_without_clients_reads_no_step(tmp_path, ros_processes):
+    """Unwatched, the viewer subscribes to none of the per-step topics: the simulator's state goes
+    to the controller and the monitor only (each reader is a delivery per step)."""
+    launch = make_launch(tmp_path, ['duration=600'], record=False, view=free_port())
+    probe = ros_processes.python('probe', 'test/subscribers_probe.py', topics.STATE, '2', '2.0')
+    result = launch.run()
+    assert result.exit_code == 0, result.failed
+    names = json.loads(probe.wait_for_line(r'SUBSCRIBERS (.*)', timeout=60).group(1))
+    assert 'viewer' in launch.nodes and names == sorted(['monitor', 'thruster_half_spring'])
+
+
+def test_a_nice_out_of_range_is_named(ros_processes):
+    viewer = ros_processes.start('viewer', sys.executable, '-m', 'tether_sim.nodes.viewer', '--ros-args',
+                                 '-p', f'port:={free_port()}', '-p', 'nice:=25')
+    assert viewer.wait(timeout=60) == 1
+    assert 'error: viewer: parameter nice: 25; allowed: a whole number 0-19' in viewer.output
