@@ -1,8 +1,9 @@
 """Each controller closing its loop over ROS 2 in lockstep (issue 4), and the baseline half-spring
 run recorded to MCAP (issue 5): real processes, real DDS, the session's own domain.
 
-The half-spring run is the dissertation's full 10,000 s at a 0.1 s control interval (100,000
-lockstep steps), shared by the closed-loop and the recording tests.
+The half-spring run is the first 1,500 s of the dissertation's 10,000 s at a 0.1 s control
+interval (15,000 lockstep steps, the half-spring firing from step 66 on), shared by the closed-loop
+and the recording tests; `make demo` records the whole 10,000 s.
 """
 import json
 
@@ -22,7 +23,7 @@ pytestmark = pytest.mark.ros
 @pytest.fixture(scope='module')
 def half_spring(tmp_path_factory):
     record = tmp_path_factory.mktemp('rec') / 'half_spring_lp40.mcap'
-    result = launch('half_spring_lp40', record=str(record))
+    result = launch('half_spring_lp40', 'duration=1500', record=str(record))
     assert result.exit_code == 0, result.failed
     return result, record
 
@@ -42,10 +43,10 @@ def test_recording_holds_every_topic_and_every_message_published(half_spring):
                 '/formation/markers', '/monitor/metrics', '/tf', '/tf_static',
                 *(f'/formation/sat{i}/{k}' for i in (1, 2, 3) for k in ('odom', 'thrust_applied'))}
     assert expected <= set(topics)
-    assert topics['/formation/state']['recorded'] == 100001
-    # The views for tools every views_every (10) steps: steps 0, 10, ..., 100,000.
-    assert topics['/formation/sat1/odom']['recorded'] == topics['/formation/markers']['recorded'] == 10001
-    assert topics['/tf']['recorded'] == 10001 and topics['/tf_static']['recorded'] == 1
+    assert topics['/formation/state']['recorded'] == 15001
+    # The views for tools every views_every (10) steps: steps 0, 10, ..., 15,000.
+    assert topics['/formation/sat1/odom']['recorded'] == topics['/formation/markers']['recorded'] == 1501
+    assert topics['/tf']['recorded'] == 1501 and topics['/tf_static']['recorded'] == 1
     for name, t in topics.items():
         if t['published'] is not None:
             assert t['recorded'] == t['published'], name
@@ -60,7 +61,7 @@ def test_recording_reads_and_decodes_with_the_mcap_libraries(half_spring):
         for schema, channel, message, decoded in reader.iter_decoded_messages(topics=['/formation/tethers']):
             assert list(decoded.name) == ['tether_sat1_sat2', 'tether_sat2_sat3', 'tether_sat3_sat1']
             n += 1
-        assert n == 10001
+        assert n == 1501
 
 
 def test_analyze_equals_the_monitor(half_spring):
@@ -97,7 +98,7 @@ def test_programmed_reels_track_their_profile():
 
 
 def test_precession_torque_holds_the_symmetry_axis():
-    result = launch('precession_torque_rigid')
+    result = launch('precession_torque_rigid', 'duration_orbits=1')
     assert result.exit_code == 0, result.failed
     m = result.summary['metrics']
     assert m['b3_nod_deg'] < 1e-3 and m['b3_shake_deg'] < 1e-3

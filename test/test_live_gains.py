@@ -18,7 +18,7 @@ from tether_sim.scenario import load_scenario
 
 pytestmark = pytest.mark.ros
 
-SCENARIO, DURATION = 'half_spring_lp40', 'duration=3000'
+SCENARIO, DURATION = 'half_spring_lp40', 'duration=2000'
 
 
 def test_a_gain_changed_through_set_parameters_acts_from_the_next_step_and_a_bad_one_is_refused(

@@ -41,13 +41,16 @@ def test_hand_started_controller_drives_the_run_and_killing_it_stops_the_simulat
 
 
 def test_realtime_pacing_keeps_sim_time_with_wall_time():
-    result = launch('half_spring_lp40', 'duration=60', realtime=1.0)
+    """At four times real time, 60 s of sim time take 15 s of wall time."""
+    result = launch('half_spring_lp40', 'duration=60', realtime=4.0)
     assert result.exit_code == 0, result.failed
     sim = result.simulator
     assert sim['t'] == 60.0
-    # Measured: wall - sim time 0.001-0.007 s in 4 such runs at a load of 15-18 beside a busy loop
-    # per core; 1 % (0.6 s, six control intervals) leaves the tail of a loaded machine room.
-    assert abs(sim['wall_s'] - sim['t']) <= 0.01 * sim['t']
+    # Measured at rate 1: wall - sim time 0.001-0.007 s in 4 such runs at a load of 15-18 beside a
+    # busy loop per core; 1 % (0.15 s, six control intervals of 25 ms wall time) leaves the tail of a
+    # loaded machine room.
+    wall = sim['t'] / 4.0
+    assert abs(sim['wall_s'] - wall) <= 0.01 * wall
 
 
 def test_realtime_reports_overruns_when_a_controller_is_too_slow(ros_processes):
