@@ -15,11 +15,12 @@ use_in_this_process()   # rclpy in the test process itself (e.g. replay) stays o
 
 
 ROS_FIXTURES = {'ros_processes', 'importable_test_modules'}
-# Files that take minutes each (pytest --durations: the 100,000-step recorded launch, every
-# reproduce case, the watched launches), first in line: the parallel workers (--dist loadfile
-# hands out files in collection order) start on them and finish together, instead of one
-# worker picking the longest file up at the end.
-LONGEST_FILES = ('test_closed_loops.py', 'test_reproduce.py', 'test_viewer.py', 'test_soak.py')
+# The files that take longest (summed test times on a quiet machine, 2026-12-22: reproduce 133 s,
+# faults_processes 77, closed_loops 75, viewer 58, node_suite 55, lockstep_processes 48, soak 46),
+# first in line: the parallel workers (--dist loadfile hands out files in collection order) start
+# on them and finish together, instead of one worker picking a long file up at the end.
+LONGEST_FILES = ('test_reproduce.py', 'test_faults_processes.py', 'test_closed_loops.py', 'test_viewer.py',
+                 'test_node_suite.py', 'test_lockstep_processes.py', 'test_soak.py')
 
 
 @pytest.hookimpl(tryfirst=True)   # before -m deselects by marker
