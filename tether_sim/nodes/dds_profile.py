@@ -17,12 +17,12 @@ and can send to it (docs/interfaces.md#network).
 from __future__ import annotations
 
 import hashlib
+import html
 import ipaddress
 import os
 import socket
 import tempfile
 from pathlib import Path
-from xml.sax.saxutils import quoteattr
 
 ENV_INTERFACE = 'TETHER_DDS_INTERFACE'
 PROFILE_ENV = 'FASTDDS_DEFAULT_PROFILES_FILE'
@@ -47,7 +47,9 @@ def profile_xml(interface: str | None = None) -> str:
     if interface is not None:
         check_interface(interface)
     allowed = [LOOPBACK] + ([interface] if interface else [])
-    allow = ''.join(f'\n            <interface name={quoteattr(a)}/>' for a in allowed)
+    # html.escape, not xml.sax.saxutils.quoteattr: that imports urllib.request and http.client,
+    # 30 ms at the start of every process of the suite
+    allow = ''.join(f'\n            <interface name="{html.escape(a, quote=True)}"/>' for a in allowed)
     return f'''<?xml version="1.0" encoding="UTF-8"?>
 <!-- tether_testbed: DDS on {' and '.join(allowed)} and shared memory only (tether_sim/nodes/dds_profile.py) -->
 <dds xmlns="http://www.eprosima.com">
