@@ -8,7 +8,8 @@ PEERS  := .venv-peers
 
 # make test: every test, in TEST_WORKERS parallel workers (pytest-xdist; one file per worker at a
 # time, so a module's shared runs are made once); ROS tests of worker gwN run on ROS domain
-# TETHER_TEST_DOMAIN_ID + N. make test-fast: the pure tests only (no ROS process, nothing slow).
+# TETHER_TEST_DOMAIN_ID + N. make test-fast: the pure tests only (no ROS process, nothing slow), in
+# TEST_WORKERS workers too.
 TEST_WORKERS ?= 2
 
 .PHONY: setup demo test test-fast bench bench-peers clean
@@ -31,7 +32,7 @@ test: setup
 	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadfile
 
 test-fast: setup
-	TETHER_TEST_PURE=1 $(BIN)/python -m pytest -q -m 'not ros and not slow'
+	TETHER_TEST_PURE=1 $(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadfile -m 'not ros and not slow'
 
 bench: setup
 	for b in bench/*.py; do $(BIN)/python $$b || exit 1; done

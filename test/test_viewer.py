@@ -15,7 +15,7 @@ from websockets.exceptions import ConnectionClosed
 
 from foxglove_client import FoxgloveClient, free_port, protobuf_class
 from node_suite import assert_same_series, wire_series
-from ros_helpers import session_domain_id
+from ros_helpers import refuse_in_pure_session, session_domain_id
 from tether_msgs_py import conversions as cv, parts, topics
 from tether_msgs_py.description import Description
 from tether_msgs_py.transforms import Transform, cone_angle, matrix
@@ -27,11 +27,14 @@ from tether_sim.runner import run
 from tether_sim.scenario import load_scenario
 from tether_sim.view.server import PLOT_TOPIC, SCENE_TOPIC
 
+pytestmark = pytest.mark.ros   # launches: not in `make test-fast`
+
 SCENARIO, OVERRIDES = 'half_spring_lp40', ['duration=1200']   # 12,000 lockstep steps: seconds of watching
 
 
 
 def make_launch(tmp_path, overrides=OVERRIDES, record=True, view=None) -> Launch:
+    refuse_in_pure_session('a launch')
     os.environ['TETHER_DOMAIN_ID'] = str(session_domain_id())
     return Launch(load_scenario(SCENARIO, list(overrides)), quiet=True, view=view,
                   record=str(tmp_path / 'run.mcap') if record else None)
