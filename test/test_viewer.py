@@ -299,7 +299,7 @@ def test_viewer_killed_mid_run_does_not_stop_the_run(tmp_path):
 def test_a_viewer_without_clients_reads_no_step(tmp_path, ros_processes):
     """Unwatched, the viewer subscribes to none of the per-step topics: the simulator's state goes
     to the controller and the monitor only (each reader is a delivery per step)."""
-    launch = make_launch(tmp_path, ['duration=600'], record=False, view=free_port())
+    launch = make_launch(tmp_path, ['duration=1000'], record=False, view=free_port())   # 10,000 steps
     probe = ros_processes.python('probe', 'test/subscribers_probe.py', topics.STATE, '2', '2.0')
     result = launch.run()
     assert result.exit_code == 0, result.failed

@@ -28,11 +28,3 @@ def stamp_ns(stamp: Time) -> int:
 def stamp_seconds(stamp: Time) -> float:
     return ns_to_seconds(stamp_ns(stamp))
 
-
-def stamp_headers(msgs, t: float, frame_id: str | None = None) -> None:
-    """Give every message the same stamp t (one step = one stamp), and a frame if named."""
-    stamp = to_stamp(t)
-    for msg in msgs:
-        msg.header.stamp = stamp
-        if frame_id is not None:
-            msg.header.frame_id = frame_id

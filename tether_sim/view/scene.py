@@ -23,13 +23,12 @@ from tether_sim.core.frames import orbit_frame, strobo_from_orbit
 from tether_sim.core.metrics import orbit_and_strobo, tether_points
 from tether_sim.core.snapshot import FormationSnapshot, RigidBodySnapshot
 from tether_sim.core.timebase import NS_PER_S, seconds_to_ns
+from tether_msgs_py import markers
 from tether_msgs_py.topics import FRAME_STROBO
 from tether_msgs_py.transforms import rotation_matrix
 from tether_msgs_py.description import FORMATION, RIGID_BODY
 
-TAUT = Color(r=0.1, g=0.8, b=0.2, a=1.0)     # as the markers (tether_msgs_py.markers)
-SLACK = Color(r=1.0, g=0.55, b=0.0, a=1.0)
-BODY = Color(r=0.3, g=0.6, b=1.0, a=1.0)
+TAUT, SLACK, BODY = (Color(r=r, g=g, b=b, a=a) for r, g, b, a in (markers.TAUT, markers.SLACK, markers.BODY))
 MOMENTUM = Color(r=0.9, g=0.2, b=0.9, a=1.0)
 PLANE = Color(r=0.6, g=0.7, b=0.9, a=0.15)
 AXES = (Color(r=1.0, g=0.2, b=0.2, a=1.0), Color(r=0.2, g=1.0, b=0.2, a=1.0), Color(r=0.2, g=0.4, b=1.0, a=1.0))
