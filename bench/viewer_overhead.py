@@ -83,7 +83,7 @@ def run(duration: float, mode: str) -> tuple[float, int, dict]:
 
     def sample():   # the last reading before each process ends is (within 0.2 s) its total
         while not stop.is_set():
-            for name in ('simulator', 'viewer'):
+            for name in list(launch.nodes):
                 try:
                     pid = launch.nodes[name].proc.pid
                     cpu[name] = cpu_s(pid)
@@ -123,11 +123,13 @@ def main() -> None:
               'stalled': '--view, stalled client on every channel'}
     for m in modes:
         med = statistics.median(rates[m])
-        sim_us = statistics.median(c.get('simulator', 0.0) for c in cpus[m]) / steps * 1e6
+        names = sorted({n for c in cpus[m] for n in c} - {'viewer'})
+        per_step = ', '.join(f'{n} {statistics.median(c.get(n, 0.0) for c in cpus[m]) / steps * 1e6:.0f}'
+                             for n in names)
         extra = (f'; viewer CPU median {statistics.median(c.get("viewer", 0.0) for c in cpus[m]):.1f} s a run, '
                  f'RSS max {max(peaks[m]) / 1024:.0f} MB') if m != 'none' else ''
         print(f'{labels[m]:42s} median {med:7,.0f} steps/s ({100 * (med / base - 1):+.0f}%; sets '
-              f'{", ".join(f"{r:,.0f}" for r in rates[m])}); simulator CPU {sim_us:.0f} us a step{extra}')
+              f'{", ".join(f"{r:,.0f}" for r in rates[m])}); CPU us a step: {per_step}{extra}')
     print(f'{a.sets} interleaved sets of {int(a.duration * 10)} steps each')
 
 

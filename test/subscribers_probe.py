@@ -1,5 +1,6 @@
 """TEST-ONLY: once TOPIC has at least MIN subscriptions, wait SETTLE_S and print the names of the
-nodes subscribed to it as one JSON line (``SUBSCRIBERS [...]``)."""
+nodes subscribed to it as one JSON line (``SUBSCRIBERS [...]``), then those of each further
+topic given (``SUBSCRIBERS_OF <topic> [...]``)."""
 import json
 import sys
 import time
@@ -7,7 +8,7 @@ import time
 import rclpy
 
 
-def main(topic: str, at_least: int, settle_s: float) -> int:
+def main(topic: str, at_least: int, settle_s: float, *others: str) -> int:
     rclpy.init()
     node = rclpy.create_node('subscribers_probe')
     deadline = time.monotonic() + 60.0
@@ -19,10 +20,13 @@ def main(topic: str, at_least: int, settle_s: float) -> int:
     time.sleep(settle_s)
     names = sorted(i.node_name for i in node.get_subscriptions_info_by_topic(topic))
     print('SUBSCRIBERS ' + json.dumps(names), flush=True)
+    for other in others:
+        names = sorted(i.node_name for i in node.get_subscriptions_info_by_topic(other))
+        print(f'SUBSCRIBERS_OF {other} ' + json.dumps(names), flush=True)
     node.destroy_node()
     rclpy.shutdown()
     return 0
 
 
 if __name__ == '__main__':
-    sys.exit(main(sys.argv[1], int(sys.argv[2]), float(sys.argv[3])))
+    sys.exit(main(sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), *sys.argv[4:]))

@@ -128,6 +128,9 @@ def test_client_gets_server_info_and_every_topic_with_its_ros2msg_schema(watched
 
 def test_payloads_decode_to_the_recorded_messages(watched):
     assert watched[0].record_report["lost"] == {}
+    # the viewer's feed, the state again on views steps, is not recorded a second time
+    assert watched[0].record_report['excluded'] == [topics.throttled(topics.STATE)]
+    assert not any(topics.is_throttled(t) for t in watched[3])
     _, _, got, messages, _ = watched
     compared = {}
     for topic, received in got.messages.items():
@@ -228,12 +231,15 @@ def rss_kb(pid: int) -> int:
         return next(int(line.split()[1]) for line in f if line.startswith('VmRSS'))
 
 
-def test_a_stalled_client_costs_the_run_nothing_and_the_viewer_stays_bounded(tmp_path):
+def test_a_stalled_client_costs_the_run_nothing_and_the_viewer_stays_bounded(tmp_path, ros_processes):
+    """Also: watched, the viewer reads the state from its throttled copy, not every step."""
     port = free_port()
     watcher = Watcher(port, stall=True)
     watcher.start()
     overrides = ['duration=1000']   # 10,000 steps: tens of seconds of a stalled socket
     launch = make_launch(tmp_path, overrides, record=False, view=port)
+    probe = ros_processes.python('probe', 'test/subscribers_probe.py', topics.throttled(topics.STATE), '1', '0.5',
+                                 topics.STATE)
     samples = []
 
     def sample():
@@ -255,6 +261,9 @@ def test_a_stalled_client_costs_the_run_nothing_and_the_viewer_stays_bounded(tmp
     summary = json.loads(next(line for line in launch.nodes['viewer'].output().splitlines()
                               if line.startswith('VIEWER_SUMMARY ')).split(' ', 1)[1])
     assert summary[topics.STATE]['dropped'] > summary[topics.STATE]['forwarded'] > 0   # decimated, counted
+    assert json.loads(probe.wait_for_line(r'SUBSCRIBERS (.*)', timeout=60).group(1)) == ['viewer']
+    state_readers = probe.wait_for_line(rf'SUBSCRIBERS_OF {topics.STATE} (.*)', timeout=10).group(1)
+    assert json.loads(state_readers) == sorted(['monitor', 'thruster_half_spring'])
     assert len(samples) >= 6, samples
     half = len(samples) // 2
     assert max(samples[half:]) - max(samples[:half]) < 20_000, samples   # kB: no growth while stalled

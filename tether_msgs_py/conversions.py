@@ -388,11 +388,15 @@ class ModelWire:
     measured_views: Callable[[object], dict] = lambda snap: {}   # measured snapshot -> its views for tools
     measured_view_types: Callable[[Description], dict] = lambda description: {}
 
+    def scene_types(self, description: Description) -> dict:
+        """What a picture of each step is drawn from: the snapshot's topics and its shape's."""
+        return self.snapshot_types(description) | self.shape_types(description)
+
     def followed_types(self, description: Description) -> dict:
         """Topics a follower reads for each step: the snapshot's, its shape's, and what was
         applied unless it rides on the state."""
         extra = {} if self.applied_in_state else self.applied_types(description)
-        return self.snapshot_types(description) | self.shape_types(description) | extra
+        return self.scene_types(description) | extra
 
 
 WIRES = {

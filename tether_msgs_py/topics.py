@@ -30,6 +30,21 @@ MARKERS = '/formation/markers'           # visualization_msgs/MarkerArray (decim
 # the controllers; conversions.formation_wire).
 BEADS = '/formation/beads'               # sensor_msgs/JointState, joints <tether>/bead<k>/x|y|z
 
+# A per-step topic's copy for screens: the same messages, only those of the steps whose views
+# go out (topic_tools' throttle naming). The viewer reads these rather than 1,000+ steps/s (each
+# reader of a per-step topic costs its writer a delivery per step); the recorder leaves them out,
+# as the recording holds every step under the topic itself.
+THROTTLE_SUFFIX = '_throttle'
+
+
+def throttled(topic: str) -> str:
+    return topic + THROTTLE_SUFFIX
+
+
+def is_throttled(topic: str) -> bool:
+    return topic.endswith(THROTTLE_SUFFIX)
+
+
 # Formation commands (controllers) and what the simulator applied.
 THRUST_COMMAND = '/formation/thrust_command'  # sensor_msgs/JointState, body joints' effort = force
 REELS_COMMAND = '/formation/reels/command'    # sensor_msgs/JointState

@@ -2,7 +2,9 @@
 
 Topics are found by polling the graph (so ones that appear later are recorded too) and
 subscribed raw, with reliability and durability adapted to what the publishers offer, as
-rosbag2 does. log_time is the sim time when the message is taken: the last /clock tick the
+rosbag2 does. Throttled copies (``topics.throttled``: the simulator's per-step scene topics
+again, on views steps only, for the viewer) are left out and listed as excluded: the recording
+holds each of those messages under the topic itself. log_time is the sim time when the message is taken: the last /clock tick the
 recorder has taken (what a use_sim_time node clock reads, without its subscription and a clock
 read per message, which cost 7.5 us each).
 
@@ -32,6 +34,7 @@ from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.signals import SignalHandlerOptions
 
+from tether_msgs_py.topics import is_throttled
 from tether_sim.nodes import published_counts
 from tether_sim.nodes.launcher_death import follow_launcher
 from tether_sim.nodes.dds_profile import use_in_this_process
@@ -78,6 +81,7 @@ class Recorder(Node):
         self._types: dict[str, str] = {}
         self._recorded: dict[str, int] = {}
         self._skipped: dict[str, str] = {}
+        self._excluded: set[str] = set()   # copies of recorded topics (topics.throttled)
         self._declared: dict[str, dict[str, int]] = {}
         self._next_discovery = 0.0
         self._sim_ns = 0   # the last /clock tick taken: log_time of what is taken next
@@ -94,7 +98,10 @@ class Recorder(Node):
 
     def discover(self) -> None:
         for topic, types in self.get_topic_names_and_types():
-            if topic in self._channels or topic in self._skipped:
+            if topic in self._channels or topic in self._skipped or topic in self._excluded:
+                continue
+            if is_throttled(topic):
+                self._excluded.add(topic)
                 continue
             publishers = self.get_publishers_info_by_topic(topic)
             if publishers:  # QoS can only be adapted to offers that exist
@@ -175,7 +182,8 @@ class Recorder(Node):
         published: dict[str, int] = {}
         for counts in self._declared.values():
             for topic, n in counts.items():
-                published[topic] = published.get(topic, 0) + n
+                if not is_throttled(topic):
+                    published[topic] = published.get(topic, 0) + n
         topics = {topic: {'type': self._types.get(topic, ''),
                           'recorded': self._recorded.get(topic, 0),
                           'published': published.get(topic)}
@@ -188,6 +196,7 @@ class Recorder(Node):
             'lost': {t: c['published'] - c['recorded'] for t, c in topics.items()
                      if c['published'] is not None and c['published'] != c['recorded']},
             'skipped': self._skipped,
+            'excluded': sorted(self._excluded),
         }
         with open(self.report_path, 'w') as stream:
             json.dump(report, stream, indent=2)
@@ -202,6 +211,8 @@ def format_report(report: dict) -> str:
         lines.append(f'  {topic:<40} recorded {c["recorded"]:>8}  published {published:>8}')
     lines += [f'  LOST {n} messages on {t}' for t, n in report['lost'].items()]
     lines += [f'  skipped {t}: {why}' for t, why in report['skipped'].items()]
+    if report['excluded']:
+        lines.append(f'  excluded (copies of recorded topics): {", ".join(report["excluded"])}')
     return '\n'.join(lines)
 
 

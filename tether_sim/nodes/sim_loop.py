@@ -136,7 +136,11 @@ class SimulatorLoop:
         self._tf_static_pub = pub(TFMessage, topics.TF_STATIC, qos.TF_STATIC)   # orbit -> strobo, once
         beta0 = transforms.cone_angle(self.description)
         self._static_tf = [] if beta0 is None else transforms.static_transforms(beta0)
+        # The scene's topics again, throttled to the views steps: what a viewer draws from
+        self._throttle_pubs = {t: pub(m, topics.throttled(t), qos.STREAM)
+                               for t, m in wire.scene_types(self.description).items()}
         self._views = {p for t, p in (*self._state_pubs.items(), *self._applied_pubs.items()) if t not in followed}
+        self._views.update(self._throttle_pubs.values())
         self._views.add(self._tf_pub)
         if self._markers_pub is not None:
             self._views.add(self._markers_pub)
@@ -237,14 +241,17 @@ class SimulatorLoop:
         self._previous = snap
         ns = seconds_to_ns(snap.t)
         self.own_clock.set(ns)
-        self._followers_only.submit(self._publish_views, snap, ns, views, shape)
+        self._followers_only.submit(self._publish_views, snap, ns, views, shape,
+                                    {t: state[t] for t in self._throttle_pubs} if views else {})
 
-    def _publish_views(self, snap, ns: int, views: bool, shape: dict) -> None:
+    def _publish_views(self, snap, ns: int, views: bool, shape: dict, scene: dict) -> None:
         """In the background thread: what only followers read of one step (``shape``, every
-        step), its views, /tf, /clock and markers."""
+        step), its views, the scene's throttled copies, /tf, /clock and markers."""
         for topic, data in shape.items():
             self._publish(self._state_pubs[topic], data)
         if views:
+            for topic, data in scene.items():
+                self._publish(self._throttle_pubs[topic], data, views)
             for topic, data in self.wire.views(snap).items():
                 self._publish(self._state_pubs[topic], data, views)
             if self._tf_pub in self._heard_views:

@@ -5,7 +5,8 @@ ros2msg schema; it reads a topic only while a Foxglove client subscribes to it (
 foxglove_bridge does), so an unwatched viewer costs the run nothing and the simulator's views
 stay unpublished. It also serves the 3-D scene and plot values (``tether_sim.view``), built
 from the run's snapshot topics, and the sim time (docs/live_view.md): those it reads while any
-client subscribes to anything.
+client subscribes to anything, from the simulator's throttled copies of them (the views steps'
+messages only, ``topics.throttled``), which it serves under the topics' own names.
 
 It never holds a run back: its subscriptions are best effort with a history of one message
 (the contract's latched topics: reliable, transient local, so a late viewer still gets the
@@ -13,7 +14,7 @@ description and /tf_static), so the simulator's writes never wait for it; it wak
 times per wall second and forwards the newest message of each publisher. /clock is served from
 the steps' stamps it reads anyway (the same bytes the simulator publishes), not read: one DDS
 delivery per step fewer. What it skipped is counted from the gaps in the publication sequence
-numbers; each client's outbox is bounded (``backlog``). So a lockstep run with a viewer and any
+numbers (for a throttled copy, in the steps' stamps); each client's outbox is bounded (``backlog``). So a lockstep run with a viewer and any
 client equals the run without (tested), and a client that stops
 reading costs memory up to its outbox only.
 
@@ -25,7 +26,6 @@ Parameters: ``host`` (default 127.0.0.1: loopback only), ``port`` (8765), ``max_
 from __future__ import annotations
 
 import json
-import os
 import sys
 import time
 
@@ -36,6 +36,7 @@ from tether_msgs_py import cdr, topics
 from tether_msgs_py.description import Description
 from tether_sim.nodes import published_counts, qos
 from tether_sim.console import EXIT_OK
+from tether_sim.nodes.priority import lower_process_priority
 from tether_sim.nodes.runtime import OwnClock, Waiter, make_node, node_main
 from tether_sim.recording import msg_definitions
 from tether_sim.recording.writer import leading_stamp_ns
@@ -79,7 +80,7 @@ class Viewer:
         if not isinstance(nice, int) or not 0 <= nice <= 19:
             self.node.destroy_node()
             raise SystemExit(f'error: viewer: parameter nice: {nice!r}; allowed: a whole number 0-19')
-        os.nice(nice)   # a tool: on a machine the run fills, the lockstep processes come first
+        lower_process_priority(nice)   # a tool: on a machine the run fills, the lockstep processes come first
         try:
             self.view = ViewServer(host, port, max_rate=p('max_rate', DEFAULT_MAX_RATE).value,
                                    backlog=p('backlog', DEFAULT_BACKLOG).value)
@@ -90,7 +91,8 @@ class Viewer:
         self._skipped: set[str] = set()
         self._subscriptions: dict[str, object] = {}   # topic -> forwarding subscription
         self._sequence: dict[tuple, int] = {}          # (topic, publisher gid) -> last sequence number
-        self._steps: dict[str, object] = {}            # topic -> snapshot-topic subscription
+        self._steps: dict[str, tuple] = {}             # scene topic -> (topic read, its subscription)
+        self._last_step_ns: dict[str, int] = {}        # scene topic -> stamp of its last throttled copy
         self._forwarded: set[str] = set()              # topics clients subscribe to
         # Sim time from the steps' stamps, as the followers keep it (runtime.OwnClock): no
         # /clock reader, one DDS delivery less per step for the simulator.
@@ -108,33 +110,45 @@ class Viewer:
         self._next_discovery = 0.0
 
     def _read_steps(self, wanted: bool) -> None:
-        """Read the snapshot topics (one reader per topic, also the one that forwards it) while any
+        """Read the scene's topics (one reader per topic, also the one that forwards it) while any
         client subscribes to anything (they carry the scene and the sim time every channel is
-        stamped with), else not at all: each is a DDS delivery per step for the simulator
-        (measured: a viewer reading them with no client connected cost the run 13%)."""
-        parts = self.view.snapshot_topics if wanted else {}
-        if set(parts) == set(self._steps):
+        stamped with), else not at all. Each is read from its throttled copy where the simulator
+        publishes one (topics.throttled: only the views steps), else itself (a replay): every
+        reader of a per-step topic costs the simulator a delivery per step (measured: reading
+        them with no client connected cost the run 13%)."""
+        types = self.view.snapshot_topics if wanted else {}
+        feeds = {topic: topics.throttled(topic) if self.node.count_publishers(topics.throttled(topic)) else topic
+                 for topic in types}
+        if feeds == {topic: feed for topic, (feed, _) in self._steps.items()}:
             return
-        for sub in self._steps.values():
+        for _, sub in self._steps.values():
             self.node.destroy_subscription(sub)
-        self._steps = {}
-        for topic, msg_type in parts.items():
+        self._steps, self._last_step_ns = {}, {}
+        for topic, feed in feeds.items():
             if topic in self._subscriptions:
                 self.node.destroy_subscription(self._subscriptions.pop(topic))
-            self._steps[topic] = self.node.create_subscription(
-                msg_type, topic, lambda data, info, t=topic: self._on_step(t, data, info),
-                NEWEST if len(parts) == 1 else STEP_PARTS, raw=True)
+            self._steps[topic] = (feed, self.node.create_subscription(
+                types[topic], feed, lambda data, info, t=topic, f=feed: self._on_step(t, f != t, data, info),
+                NEWEST if len(feeds) == 1 else STEP_PARTS, raw=True))
 
-    def _on_step(self, topic: str, data: bytes, info: dict) -> None:
-        """A snapshot topic's message: the scene's input, the node's clock, and forwarded
-        while a client subscribes to it."""
+    def _on_step(self, topic: str, throttled: bool, data: bytes, info: dict) -> None:
+        """A scene topic's message: the scene's input, the node's clock, and forwarded while a
+        client subscribes to it. The steps a throttled copy left out count as dropped."""
         ns = leading_stamp_ns(data)
         if ns is not None and ns > self._clock_ns:
             self._clock_ns = ns
             self.clock.set(ns)
         self.view.state(topic, data)
-        if topic in self._forwarded:
+        if topic not in self._forwarded:
+            return
+        if not throttled:
             self._on_message(topic, data, info)
+            return
+        last = self._last_step_ns.get(topic)
+        if ns is not None and last is not None and ns > last:
+            self.view.lost(topic, round((ns - last) / (self.view.description.control_dt * 1e9)) - 1)
+        self._last_step_ns[topic] = ns
+        self.view.offer(topic, data, self._clock_ns, source=bytes(info['publisher_gid']['data']))
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
         gid = bytes(info['publisher_gid']['data'])
@@ -156,8 +170,9 @@ class Viewer:
     def discover(self) -> None:
         """Advertise new topics; read those clients subscribe to, stop reading the others."""
         for topic, types in self.node.get_topic_names_and_types():
-            if topic in self._types or topic in self._skipped or not self.node.count_publishers(topic):
-                continue   # a topic only this node subscribes to is not (yet) one of the run
+            if topic in self._types or topic in self._skipped or not self.node.count_publishers(topic) \
+                    or topics.is_throttled(topic):
+                continue   # only this node subscribes to it (not yet one of the run), or a copy it reads for the scene
             try:
                 self.view.advertise(topic, types[0], msg_definitions.full_text(types[0]))
             except msg_definitions.MessageDefinitionNotFound as err:

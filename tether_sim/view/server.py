@@ -126,7 +126,7 @@ class ViewServer:
     def set_description(self, description: Description) -> None:
         self.description, self._beta0 = description, cone_angle(description) or 0.0
         wire = cv.wire_for(description.kind)
-        self._snapshot_types = wire.snapshot_types(description) | wire.shape_types(description)
+        self._snapshot_types = wire.scene_types(description)
         self._held, self._complete = {}, None
 
     @property
