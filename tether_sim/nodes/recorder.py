@@ -4,9 +4,9 @@ Topics are found by polling the graph (so ones that appear later are recorded to
 subscribed raw, with reliability and durability adapted to what the publishers offer, as
 rosbag2 does. Throttled copies (``topics.throttled``: the simulator's per-step scene topics
 again, on views steps only, for the viewer) are left out and listed as excluded: the recording
-holds each of those messages under the topic itself. log_time is the sim time when the message is taken: the last /clock tick the
-recorder has taken (what a use_sim_time node clock reads, without its subscription and a clock
-read per message, which cost 7.5 us each).
+holds each of those messages under the topic itself. log_time is the sim time when the message
+is taken: the last /clock tick the recorder has taken (what a use_sim_time node clock reads,
+without its subscription and a clock read per message, which cost 7.5 us each).
 
 Parameters: ``output`` (MCAP path, required), ``scenario`` (the resolved scenario as JSON/YAML
 text, stored in the metadata record), ``chunk_size`` (bytes before compression),

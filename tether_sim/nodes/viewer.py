@@ -14,9 +14,9 @@ description and /tf_static), so the simulator's writes never wait for it; it wak
 times per wall second and forwards the newest message of each publisher. /clock is served from
 the steps' stamps it reads anyway (the same bytes the simulator publishes), not read: one DDS
 delivery per step fewer. What it skipped is counted from the gaps in the publication sequence
-numbers (for a throttled copy, in the steps' stamps); each client's outbox is bounded (``backlog``). So a lockstep run with a viewer and any
-client equals the run without (tested), and a client that stops
-reading costs memory up to its outbox only.
+numbers (for a throttled copy, in the steps' stamps); each client's outbox is bounded
+(``backlog``). So a lockstep run with a viewer and any client equals the run without (tested),
+and a client that stops reading costs memory up to its outbox only.
 
 Parameters: ``host`` (default 127.0.0.1: loopback only), ``port`` (8765), ``max_rate`` (Hz,
 30), ``backlog`` (messages per client, 1024), ``nice`` (the CPU priority it lowers itself by,
