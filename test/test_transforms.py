@@ -15,8 +15,8 @@ from tether_sim.scenario.build import build_formation
 from tether_msgs_py import cdr, topics
 from tether_msgs_py.description import Description
 from wire_fixtures import decoded_markers
-from tether_msgs_py.transforms import (cone_angle, dynamic_transforms, matrix, orbit_axes, quaternion,
-                                      static_transforms)
+from tether_msgs_py.transforms import cone_angle, dynamic_transforms, matrix, orbit_axes, static_transforms
+from tether_sim.core.quaternions import quaternion
 from wire_fixtures import rigid_snapshot
 
 

@@ -25,6 +25,7 @@ from typing import NamedTuple
 import numpy as np
 
 from tether_sim.core.frames import strobo_from_orbit
+from tether_sim.core.quaternions import quaternion, rotation_matrix
 from tether_sim.core.metrics import relative_motion
 from tether_msgs_py.description import FORMATION, RIGID_BODY, Description
 from tether_msgs_py.topics import FRAME_ECI, FRAME_ORBIT, FRAME_RIGID_BODY, FRAME_STROBO
@@ -45,25 +46,6 @@ def cone_angle(description: Description) -> float | None:
     section = 'initial_conditions' if description.kind == FORMATION else 'rigid_body'
     deg = description.scenario.get(section, {}).get('cone_angle_deg')
     return None if deg is None else math.radians(deg)
-
-
-def quaternion(parent_from_child) -> tuple:
-    """(x, y, z, w) of a rotation matrix taking child coordinates to parent coordinates
-    (Shepperd's method, on the largest of w, x, y, z). Plain floats: scipy's from_matrix and
-    numpy on one 3x3 cost 100+ us a call here, and /tf is built every step a recorder runs."""
-    (m00, m01, m02), (m10, m11, m12), (m20, m21, m22) = np.asarray(parent_from_child, dtype=float).tolist()
-    trace = m00 + m11 + m22
-    if trace > 0.0:
-        s = 2.0 * math.sqrt(trace + 1.0)
-        return ((m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s, 0.25 * s)
-    if m00 > m11 and m00 > m22:
-        s = 2.0 * math.sqrt(1.0 + m00 - m11 - m22)
-        return (0.25 * s, (m01 + m10) / s, (m02 + m20) / s, (m21 - m12) / s)
-    if m11 > m22:
-        s = 2.0 * math.sqrt(1.0 + m11 - m00 - m22)
-        return ((m01 + m10) / s, 0.25 * s, (m12 + m21) / s, (m02 - m20) / s)
-    s = 2.0 * math.sqrt(1.0 + m22 - m00 - m11)
-    return ((m02 + m20) / s, (m12 + m21) / s, 0.25 * s, (m10 - m01) / s)
 
 
 def orbit_axes(r_com, v_com) -> tuple:
@@ -111,14 +93,6 @@ DYNAMIC = {FORMATION: formation_transforms, RIGID_BODY: rigid_body_transforms}
 def dynamic_transforms(kind: str, snap) -> list[Transform]:
     """What goes on /tf each step, for a model of ``kind`` (``Description.kind``)."""
     return DYNAMIC[kind](snap)
-
-
-def rotation_matrix(q) -> np.ndarray:
-    """The rotation matrix of a quaternion (x, y, z, w), normalised first as tf2 does."""
-    x, y, z, w = np.asarray(q, dtype=float) / np.linalg.norm(q)
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
 
 
 def matrix(transform: Transform) -> np.ndarray:

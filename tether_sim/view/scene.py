@@ -21,11 +21,11 @@ from foxglove.messages import (ArrowPrimitive, Color, CylinderPrimitive, KeyValu
 
 from tether_sim.core.frames import orbit_frame, strobo_from_orbit
 from tether_sim.core.metrics import orbit_and_strobo, tether_points
+from tether_sim.core.quaternions import rotation_matrix
 from tether_sim.core.snapshot import FormationSnapshot, RigidBodySnapshot
 from tether_sim.core.timebase import NS_PER_S, seconds_to_ns
 from tether_msgs_py import markers
 from tether_msgs_py.topics import FRAME_STROBO
-from tether_msgs_py.transforms import rotation_matrix
 from tether_msgs_py.description import FORMATION, RIGID_BODY
 
 TAUT, SLACK, BODY = (Color(r=r, g=g, b=b, a=a) for r, g, b, a in (markers.TAUT, markers.SLACK, markers.BODY))

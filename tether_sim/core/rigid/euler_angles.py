@@ -10,6 +10,8 @@ import math
 
 import numpy as np
 
+from tether_sim.core.quaternions import quaternion
+
 
 def dcm_bi(euler: np.ndarray) -> np.ndarray:
     """C^bi = R3(psi) R1(theta) R3(phi), eqs 4.5 and 4.7: body components = C^bi @ inertial.
@@ -59,8 +61,7 @@ def euler_rates(theta: float, psi: float, w1: float, w2: float, w3: float) -> tu
 
 def quaternion_ib(euler: np.ndarray) -> np.ndarray:
     """Quaternion (x, y, z, w) of the rotation body -> inertial, i.e. of C^ib = (C^bi)^T (eq 4.9)."""
-    from scipy.spatial.transform import Rotation   # here: its import costs more than the node's start-up
-    return Rotation.from_matrix(dcm_bi(euler).T).as_quat()
+    return np.array(quaternion(dcm_bi(euler).T))
 
 
 def b3_in_orbit_frame(euler: np.ndarray, nu: np.ndarray) -> np.ndarray:
