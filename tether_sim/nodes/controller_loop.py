@@ -12,7 +12,6 @@ from __future__ import annotations
 
 from diagnostic_msgs.msg import DiagnosticArray
 from rclpy.clock import Clock, ClockType
-from rclpy.duration import Duration
 
 from tether_msgs_py import conversions as cv, topics
 from tether_msgs_py.description import Description
@@ -21,7 +20,6 @@ from tether_sim.nodes import qos
 from tether_sim.nodes.listener import SnapshotListener
 from tether_sim.nodes.published_counts import PublishedCounter
 
-FINAL_ACK_TIMEOUT = Duration(seconds=2.0)
 MATCH_POLL_S = 0.01   # wall s between checks that the command publishers have matched
 
 
@@ -36,8 +34,8 @@ class ControllerLoop:
 
     def run(self) -> int:
         code = self.listener.run()
-        self.counter.declare()
-        self.counter.publisher.wait_for_all_acked(FINAL_ACK_TIMEOUT)
+        description = self.listener.description
+        self.counter.finish(description.recorders if description is not None else 0)
         return code
 
     def _announce(self, desc: Description) -> None:

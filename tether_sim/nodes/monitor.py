@@ -12,7 +12,6 @@ import sys
 from pathlib import Path
 
 from diagnostic_msgs.msg import DiagnosticArray
-from rclpy.duration import Duration
 from std_msgs.msg import Float64
 
 from tether_msgs_py import topics
@@ -86,8 +85,7 @@ class Monitor:
             summary['incomplete'] = (f'last step received {self.rebuild.last.step} of {final["step"]}, '
                                      f'{self.rebuild.applied_missing} applied-thrust messages missing')
         self._publish(self.rebuild.last.t, summary['metrics'])
-        self.counter.declare()
-        self.counter.publisher.wait_for_all_acked(Duration(seconds=2.0))
+        self.counter.finish(self.rebuild.description.recorders)
         self._write(summary, result)
         print('MONITOR_SUMMARY ' + json.dumps(summary), flush=True)
         return EXIT_OK if complete and final['state'] == 'finished' else EXIT_FAILED

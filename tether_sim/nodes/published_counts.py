@@ -13,6 +13,7 @@ import time
 from collections import Counter
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from rclpy.duration import Duration
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
@@ -20,6 +21,7 @@ from tether_msgs_py.lockstep import LockstepError
 
 RCLError = _rclpy.RCLError
 BLOCKED_LIMIT_S = 30.0
+SETTLE_S = 10.0   # wall seconds a finishing node waits for a recorder to match and acknowledge its topics
 
 TOPIC = '/recorder/published_counts'
 QOS = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -64,6 +66,26 @@ class PublishedCounter:
         array = DiagnosticArray(status=[status])
         array.header.stamp = self._node.get_clock().now().to_msg()
         self._publisher.publish(array)
+
+    def finish(self, recorders: int, timeout_s: float = SETTLE_S) -> list[str]:
+        """The last declaration, then, before the node exits (and its transient-local history
+        with it): wait until every topic it published has ``recorders`` subscribers and each
+        has acknowledged all of it. A recorder finds topics by polling the graph, so one first
+        published at the end (a metric) can still be unmatched (measured under load: 2 of a
+        monitor's metric messages lost). The topics that did not settle in time are logged as a
+        warning and returned."""
+        self.declare()
+        deadline = time.monotonic() + timeout_s
+        unsettled = []
+        for publisher in (*self._counts, self._publisher):
+            while publisher.get_subscription_count() < recorders and time.monotonic() < deadline:
+                time.sleep(0.02)
+            left = Duration(nanoseconds=max(0, int((deadline - time.monotonic()) * 1e9)))
+            if publisher.get_subscription_count() < recorders or not publisher.wait_for_all_acked(left):
+                unsettled.append(publisher.topic_name)
+        if unsettled:
+            self._node.get_logger().warning(f'not acknowledged by {recorders} recorder(s) before exit: {unsettled}')
+        return unsettled
 
     @property
     def publisher(self):
