@@ -56,7 +56,7 @@ def watch(port: int, topics, stall: bool, stop: threading.Event) -> None:
                 {'id': next_id + i, 'channelId': channels[t]} for i, t in enumerate(want)]}))
             next_id += len(want)
             subscribed |= set(want)
-        if stall and '/formation/state' in subscribed:
+        if stall and {'/formation/state', '/formation/thrust_command'} <= subscribed:   # a step's topic, a controller's
             stop.wait()   # never reads again
     ws.close()
 

@@ -128,8 +128,9 @@ def test_client_gets_server_info_and_every_topic_with_its_ros2msg_schema(watched
 
 def test_payloads_decode_to_the_recorded_messages(watched):
     assert watched[0].record_report["lost"] == {}
-    # the viewer's feed, the state again on views steps, is not recorded a second time
-    assert watched[0].record_report['excluded'] == [topics.throttled(topics.STATE)]
+    # the viewer's feeds, the state and the commands again on views steps, are not recorded twice
+    assert watched[0].record_report['excluded'] == sorted(topics.throttled(t) for t in (topics.STATE,
+                                                                                         topics.THRUST_COMMAND))
     assert not any(topics.is_throttled(t) for t in watched[3])
     _, _, got, messages, _ = watched
     compared = {}
@@ -232,14 +233,17 @@ def rss_kb(pid: int) -> int:
 
 
 def test_a_stalled_client_costs_the_run_nothing_and_the_viewer_stays_bounded(tmp_path, ros_processes):
-    """Also: watched, the viewer reads the state from its throttled copy, not every step."""
+    """Also: watched, the viewer reads the state and the controller's commands from their
+    throttled copies, no topic of every step."""
     port = free_port()
-    watcher = Watcher(port, stall=True)
+    watcher = Watcher(port, stall=True, wanted=(topics.STATE, topics.THRUST_COMMAND))
     watcher.start()
     overrides = ['duration=1000']   # 10,000 steps: tens of seconds of a stalled socket
     launch = make_launch(tmp_path, overrides, record=False, view=port)
-    probe = ros_processes.python('probe', 'test/subscribers_probe.py', topics.throttled(topics.STATE), '1', '0.5',
-                                 topics.STATE)
+    watched_topics = {topics.STATE: 2, topics.throttled(topics.STATE): 1,   # once the run's readers are all in
+                      topics.THRUST_COMMAND: 1, topics.throttled(topics.THRUST_COMMAND): 1}
+    probe = ros_processes.python('probe', 'test/subscribers_probe.py', '1.0',
+                                 *(f'{t}={n}' for t, n in watched_topics.items()))
     samples = []
 
     def sample():
@@ -260,10 +264,14 @@ def test_a_stalled_client_costs_the_run_nothing_and_the_viewer_stays_bounded(tmp
     assert_same_series(wire_series(result), local.series)
     summary = json.loads(next(line for line in launch.nodes['viewer'].output().splitlines()
                               if line.startswith('VIEWER_SUMMARY ')).split(' ', 1)[1])
-    assert summary[topics.STATE]['dropped'] > summary[topics.STATE]['forwarded'] > 0   # decimated, counted
-    assert json.loads(probe.wait_for_line(r'SUBSCRIBERS (.*)', timeout=60).group(1)) == ['viewer']
-    state_readers = probe.wait_for_line(rf'SUBSCRIBERS_OF {topics.STATE} (.*)', timeout=10).group(1)
-    assert json.loads(state_readers) == sorted(['monitor', 'thruster_half_spring'])
+    for topic in (topics.STATE, topics.THRUST_COMMAND):   # decimated, counted
+        assert summary[topic]['dropped'] > summary[topic]['forwarded'] > 0, (topic, summary[topic])
+    readers = {topic: json.loads(probe.wait_for_line(rf'SUBSCRIBERS_OF {topic} (.*)', timeout=60).group(1))
+               for topic in watched_topics}
+    assert readers == {topics.STATE: sorted(['monitor', 'thruster_half_spring']),
+                       topics.throttled(topics.STATE): ['viewer'],
+                       topics.THRUST_COMMAND: ['simulator'],
+                       topics.throttled(topics.THRUST_COMMAND): ['viewer']}
     assert len(samples) >= 6, samples
     half = len(samples) // 2
     assert max(samples[half:]) - max(samples[:half]) < 20_000, samples   # kB: no growth while stalled
@@ -309,10 +317,10 @@ def test_a_viewer_without_clients_reads_no_step(tmp_path, ros_processes):
     """Unwatched, the viewer subscribes to none of the per-step topics: the simulator's state goes
     to the controller and the monitor only (each reader is a delivery per step)."""
     launch = make_launch(tmp_path, ['duration=1000'], record=False, view=free_port())   # 10,000 steps
-    probe = ros_processes.python('probe', 'test/subscribers_probe.py', topics.STATE, '2', '2.0')
+    probe = ros_processes.python('probe', 'test/subscribers_probe.py', '2.0', f'{topics.STATE}=2')
     result = launch.run()
     assert result.exit_code == 0, result.failed
-    names = json.loads(probe.wait_for_line(r'SUBSCRIBERS (.*)', timeout=60).group(1))
+    names = json.loads(probe.wait_for_line(rf'SUBSCRIBERS_OF {topics.STATE} (.*)', timeout=60).group(1))
     assert 'viewer' in launch.nodes and names == sorted(['monitor', 'thruster_half_spring'])
 
 

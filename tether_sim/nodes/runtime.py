@@ -66,11 +66,12 @@ class OwnClock:
 
 
 def subscribe_parts(node: Node, msg_type, topic: str, callback: Callable, qos,
-                    on_malformed: Callable | None = None) -> None:
-    """Raw subscription whose callback gets ``(topic, part)``: the CDR bytes are read directly
-    (tether_msgs_py.parts), skipping rclpy's deserialization into message objects. Bytes that
-    do not decode go to ``on_malformed(topic, error)`` when given (a receiver facing outside
-    senders must survive them), else the MalformedMessage propagates."""
+                    on_malformed: Callable | None = None, with_bytes: bool = False) -> None:
+    """Raw subscription whose callback gets ``(topic, part)`` (``(topic, part, data)`` with
+    ``with_bytes``, for a receiver that passes the message on as it came): the CDR bytes are
+    read directly (tether_msgs_py.parts), skipping rclpy's deserialization into message
+    objects. Bytes that do not decode go to ``on_malformed(topic, error)`` when given (a
+    receiver facing outside senders must survive them), else the MalformedMessage propagates."""
     def take(data: bytes) -> None:
         try:
             part = parts.decode(msg_type, data)
@@ -79,7 +80,10 @@ def subscribe_parts(node: Node, msg_type, topic: str, callback: Callable, qos,
                 raise
             on_malformed(topic, err)
             return
-        callback(topic, part)
+        if with_bytes:
+            callback(topic, part, data)
+        else:
+            callback(topic, part)
     node.create_subscription(msg_type, topic, take, qos, raw=True)
 
 

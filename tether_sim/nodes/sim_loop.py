@@ -136,9 +136,13 @@ class SimulatorLoop:
         self._tf_static_pub = pub(TFMessage, topics.TF_STATIC, qos.TF_STATIC)   # orbit -> strobo, once
         beta0 = transforms.cone_angle(self.description)
         self._static_tf = [] if beta0 is None else transforms.static_transforms(beta0)
-        # The scene's topics again, throttled to the views steps: what a viewer draws from
-        self._throttle_pubs = {t: pub(m, topics.throttled(t), qos.STREAM)
-                               for t, m in wire.scene_types(self.description).items()}
+        # Every topic a step goes out on again, throttled to the views steps (what a viewer reads):
+        # the scene's, the sensors' snapshot and (_copy_commands) the controllers' commands as they came.
+        copied = wire.scene_types(self.description)
+        if self._measured_pub is not None:
+            copied[wire.measured[1]] = self._measured_pub.msg_type
+        self._throttle_pubs = {t: pub(m, topics.throttled(t), qos.STREAM) for t, m in copied.items()}
+        self._commands_in: dict[str, bytes] = {}   # command topic -> the bytes of its newest message
         self._views = {p for t, p in (*self._state_pubs.items(), *self._applied_pubs.items()) if t not in followed}
         self._views.update(self._throttle_pubs.values())
         self._views.add(self._tf_pub)
@@ -155,7 +159,8 @@ class SimulatorLoop:
         self._published_at, self._expected_ns = 0.0, None   # realtime: when the step now out went, its stamp
         self._command_types = cv.command_types(self.description, wire.command_kinds)
         for topic, msg_type in self._command_types.items():
-            subscribe_parts(node, msg_type, topic, self._on_command, qos.STREAM, self._on_malformed)
+            subscribe_parts(node, msg_type, topic, self._on_command, qos.STREAM, self._on_malformed,
+                            with_bytes=True)
         for name, handler in ((topics.SRV_PAUSE, self._srv_pause), (topics.SRV_RESUME, self._srv_resume),
                               (topics.SRV_STEP, self._srv_step), (topics.SRV_RESET, self._srv_reset)):
             node.create_service(Trigger, name, handler)
@@ -172,6 +177,7 @@ class SimulatorLoop:
             self._await_manifests()
             self.collector = StepCollector({c: self._known_topics(self.manifests[c])
                                             for c in self.description.controllers})
+            self._add_command_copies()
             self._await_subscribers()
             snap = self.sim.snapshot()
             wall0, t0 = time.monotonic(), snap.t
@@ -193,6 +199,7 @@ class SimulatorLoop:
                     wall0, t0 = time.monotonic(), snap.t
                     continue
                 self._announce_failures(snap)
+                self._copy_commands()
                 self.sim.apply(self._decode(replies))
                 self._hold_applied(snap)
                 snap = self.sim.advance()
@@ -233,25 +240,26 @@ class SimulatorLoop:
             if topic in self._snapshot_topics:
                 self._publish(self._state_pubs[topic], data)
         shape = {t: d for t, d in state.items() if t not in self._snapshot_topics}   # e.g. the beads
+        copies = {t: d for t, d in state.items() if t in self._throttle_pubs} if views else {}
         if self._measured_pub is not None:   # every step, in order: the sensors hold and delay fixes
             seen = self.sim.sensors.measure(snap)
             measured = self.wire.state_wire(seen, self._previous, self._held, self.sim.control_dt, views=False)
             self.counter.publish(self._measured_pub, measured[self.wire.measured[0]])
             self._followers_only.submit(self._publish_measured_views, seen)
+            if views:
+                copies[self.wire.measured[1]] = measured[self.wire.measured[0]]
         self._previous = snap
         ns = seconds_to_ns(snap.t)
         self.own_clock.set(ns)
-        self._followers_only.submit(self._publish_views, snap, ns, views, shape,
-                                    {t: state[t] for t in self._throttle_pubs} if views else {})
+        self._followers_only.submit(self._publish_views, snap, ns, views, shape, copies)
 
-    def _publish_views(self, snap, ns: int, views: bool, shape: dict, scene: dict) -> None:
+    def _publish_views(self, snap, ns: int, views: bool, shape: dict, copies: dict) -> None:
         """In the background thread: what only followers read of one step (``shape``, every
-        step), its views, the scene's throttled copies, /tf, /clock and markers."""
+        step), its views, the throttled copies of its topics, /tf, /clock and markers."""
         for topic, data in shape.items():
             self._publish(self._state_pubs[topic], data)
         if views:
-            for topic, data in scene.items():
-                self._publish(self._throttle_pubs[topic], data, views)
+            self._publish_copies(copies)
             for topic, data in self.wire.views(snap).items():
                 self._publish(self._state_pubs[topic], data, views)
             if self._tf_pub in self._heard_views:
@@ -262,6 +270,27 @@ class SimulatorLoop:
             if self._markers_pub in self._heard_views and (self._view_period or snap.step % self.markers_every == 0):
                 self.counter.publish(self._markers_pub, self.wire.markers(snap))
         self.counter.publish(self._clock_pub, cdr.clock(ns))
+
+    def _publish_copies(self, copies: dict) -> None:
+        for topic, data in copies.items():
+            self._publish(self._throttle_pubs[topic], data, True)
+
+    def _add_command_copies(self) -> None:
+        """Throttled copies of the command topics the controllers announced (only those: each
+        is a topic on the graph)."""
+        for topic in self.collector.owner:
+            if topic not in self._throttle_pubs:
+                self._throttle_pubs[topic] = self.node.create_publisher(
+                    self._command_types[topic], topics.throttled(topic), qos.STREAM)
+                self._views.add(self._throttle_pubs[topic])
+
+    def _copy_commands(self) -> None:
+        """On a views step, the throttled copies of the commands that answered it, as they came:
+        a viewer then reads no topic of the controllers' every step (each reader costs the
+        controller a delivery per step, on the lockstep path)."""
+        if self._views_now and self._commands_in:
+            self._followers_only.submit(self._publish_copies, self._commands_in)
+            self._commands_in = {}
 
     def _publish_measured_views(self, seen) -> None:
         for topic, data in self.wire.measured_views(seen).items():
@@ -451,9 +480,11 @@ class SimulatorLoop:
                 self.node.get_logger().warning(f'ignoring manifest of {manifest.controller!r}: '
                                                f'not a controller of this scenario')
 
-    def _on_command(self, topic: str, part) -> None:
+    def _on_command(self, topic: str, part, data: bytes) -> None:
         if self.collector is None:
             return   # before the manifests: transient-local redelivers what matters
+        if topic in self._throttle_pubs:   # an announced topic
+            self._commands_in[topic] = data
         if self.pacing == LOCKSTEP:
             self.collector.add(topic, part)
             if self.collector.stale > self.stats.stale:
@@ -479,6 +510,7 @@ class SimulatorLoop:
         self._reset_requested = False
         self.sim.reset()
         self._latest.clear()
+        self._commands_in.clear()
         self._followers_only.drain()
         self._applied, self._held, self._previous = None, None, None
         self.stats = SimulatorStats(unknown_topics=self.stats.unknown_topics)   # the topics stay ignored

@@ -5,8 +5,10 @@ ros2msg schema; it reads a topic only while a Foxglove client subscribes to it (
 foxglove_bridge does), so an unwatched viewer costs the run nothing and the simulator's views
 stay unpublished. It also serves the 3-D scene and plot values (``tether_sim.view``), built
 from the run's snapshot topics, and the sim time (docs/live_view.md): those it reads while any
-client subscribes to anything, from the simulator's throttled copies of them (the views steps'
-messages only, ``topics.throttled``), which it serves under the topics' own names.
+client subscribes to anything. A topic the simulator also publishes throttled (``topics.throttled``:
+the views steps' messages only, the same bytes; every per-step topic of a run, the controllers'
+commands included) it reads from that copy and serves under the topic's own name, so a watched
+run pays no delivery per step to the viewer.
 
 It never holds a run back: its subscriptions are best effort with a history of one message
 (the contract's latched topics: reliable, transient local, so a late viewer still gets the
@@ -89,10 +91,10 @@ class Viewer:
             raise SystemExit(f'error: viewer: {err}') from None
         self._types: dict[str, str] = {}
         self._skipped: set[str] = set()
-        self._subscriptions: dict[str, object] = {}   # topic -> forwarding subscription
+        self._subscriptions: dict[str, tuple] = {}     # forwarded topic -> (topic read, its subscription)
         self._sequence: dict[tuple, int] = {}          # (topic, publisher gid) -> last sequence number
         self._steps: dict[str, tuple] = {}             # scene topic -> (topic read, its subscription)
-        self._last_step_ns: dict[str, int] = {}        # scene topic -> stamp of its last throttled copy
+        self._last_copy_ns: dict[str, int] = {}        # topic -> stamp of its last throttled copy
         self._forwarded: set[str] = set()              # topics clients subscribe to
         # Sim time from the steps' stamps, as the followers keep it (runtime.OwnClock): no
         # /clock reader, one DDS delivery less per step for the simulator.
@@ -117,19 +119,24 @@ class Viewer:
         reader of a per-step topic costs the simulator a delivery per step (measured: reading
         them with no client connected cost the run 13%)."""
         types = self.view.snapshot_topics if wanted else {}
-        feeds = {topic: topics.throttled(topic) if self.node.count_publishers(topics.throttled(topic)) else topic
-                 for topic in types}
+        feeds = {topic: self._feed(topic) for topic in types}
         if feeds == {topic: feed for topic, (feed, _) in self._steps.items()}:
             return
-        for _, sub in self._steps.values():
+        for topic, (_, sub) in self._steps.items():
             self.node.destroy_subscription(sub)
-        self._steps, self._last_step_ns = {}, {}
+            self._last_copy_ns.pop(topic, None)
+        self._steps = {}
         for topic, feed in feeds.items():
             if topic in self._subscriptions:
-                self.node.destroy_subscription(self._subscriptions.pop(topic))
+                self._stop_forwarding(topic)
             self._steps[topic] = (feed, self.node.create_subscription(
                 types[topic], feed, lambda data, info, t=topic, f=feed: self._on_step(t, f != t, data, info),
                 NEWEST if len(feeds) == 1 else STEP_PARTS, raw=True))
+
+    def _feed(self, topic: str) -> str:
+        """The topic to read for ``topic``: its throttled copy where the simulator publishes one."""
+        copy = topics.throttled(topic)
+        return copy if self.node.count_publishers(copy) else topic
 
     def _on_step(self, topic: str, throttled: bool, data: bytes, info: dict) -> None:
         """A scene topic's message: the scene's input, the node's clock, and forwarded while a
@@ -139,15 +146,16 @@ class Viewer:
             self._clock_ns = ns
             self.clock.set(ns)
         self.view.state(topic, data)
-        if topic not in self._forwarded:
-            return
-        if not throttled:
-            self._on_message(topic, data, info)
-            return
-        last = self._last_step_ns.get(topic)
+        if topic in self._forwarded:
+            (self._on_copy if throttled else self._on_message)(topic, data, info)
+
+    def _on_copy(self, topic: str, data: bytes, info: dict) -> None:
+        """A throttled copy's message, forwarded under its topic's name; the steps the copy left
+        out (from the gap in the steps' stamps) count as dropped."""
+        ns, last = leading_stamp_ns(data), self._last_copy_ns.get(topic)
         if ns is not None and last is not None and ns > last:
             self.view.lost(topic, round((ns - last) / (self.view.description.control_dt * 1e9)) - 1)
-        self._last_step_ns[topic] = ns
+        self._last_copy_ns[topic] = ns
         self.view.offer(topic, data, self._clock_ns, source=bytes(info['publisher_gid']['data']))
 
     def _on_message(self, topic: str, data: bytes, info: dict) -> None:
@@ -185,12 +193,19 @@ class Viewer:
             self._sequence = {k: n for k, n in self._sequence.items() if k[0] != topic}
         self._forwarded = wanted
         self._read_steps(bool(self.view.subscriptions.topics()))
-        for topic in set(self._subscriptions) - wanted:
-            self.node.destroy_subscription(self._subscriptions.pop(topic))
+        for topic, (feed, _) in list(self._subscriptions.items()):
+            if topic not in wanted or self._feed(topic) != feed:   # e.g. its copy appeared with a simulator
+                self._stop_forwarding(topic)
         for topic in wanted - set(self._subscriptions) - set(self._steps) - {topics.CLOCK}:
-            self._subscriptions[topic] = self.node.create_subscription(
-                msg_definitions.message_class(self._types[topic]), topic,
-                lambda data, info, t=topic: self._on_message(t, data, info), reader_qos(topic), raw=True)
+            feed = self._feed(topic)
+            forward = self._on_copy if feed != topic else self._on_message
+            self._subscriptions[topic] = (feed, self.node.create_subscription(
+                msg_definitions.message_class(self._types[topic]), feed,
+                lambda data, info, t=topic, f=forward: f(t, data, info), reader_qos(topic), raw=True))
+
+    def _stop_forwarding(self, topic: str) -> None:
+        self.node.destroy_subscription(self._subscriptions.pop(topic)[1])
+        self._last_copy_ns.pop(topic, None)
 
     def run(self) -> int:
         print(f'{READY_LINE} ws://{self.view.host}:{self.view.port} (Foxglove: Open connection)', flush=True)
