@@ -108,8 +108,10 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument('--duration', type=float, default=1000.0, help='simulated seconds per run (0.1 s steps)')
     p.add_argument('--sets', type=int, default=3)
+    p.add_argument('--modes', default='none,layout,stalled',
+                   help='which runs make a set, comma-separated, from none, layout, stalled (none always)')
     a = p.parse_args()
-    modes = ('none', 'layout', 'stalled')
+    modes = ('none', *(m for m in ('layout', 'stalled') if m in a.modes.split(',')))
     rates, peaks, cpus = ({m: [] for m in modes} for _ in range(3))
     for _ in range(a.sets):
         for m in modes:
@@ -128,8 +130,10 @@ def main() -> None:
                              for n in names)
         extra = (f'; viewer CPU median {statistics.median(c.get("viewer", 0.0) for c in cpus[m]):.1f} s a run, '
                  f'RSS max {max(peaks[m]) / 1024:.0f} MB') if m != 'none' else ''
-        print(f'{labels[m]:42s} median {med:7,.0f} steps/s ({100 * (med / base - 1):+.0f}%; sets '
-              f'{", ".join(f"{r:,.0f}" for r in rates[m])}); CPU us a step: {per_step}{extra}')
+        paired = statistics.median(r / b - 1 for r, b in zip(rates[m], rates['none']))
+        print(f'{labels[m]:42s} median {med:7,.0f} steps/s ({100 * (med / base - 1):+.0f}%, median of the '
+              f'per-set ratios {100 * paired:+.0f}%; sets {", ".join(f"{r:,.0f}" for r in rates[m])}); '
+              f'CPU us a step: {per_step}{extra}')
     print(f'{a.sets} interleaved sets of {int(a.duration * 10)} steps each')
 
 

@@ -2,9 +2,9 @@
 
 Topics are found by polling the graph (so ones that appear later are recorded too) and
 subscribed raw, with reliability and durability adapted to what the publishers offer, as
-rosbag2 does. Throttled copies (``topics.throttled``: the simulator's per-step scene topics
-again, on views steps only, for the viewer) are left out and listed as excluded: the recording
-holds each of those messages under the topic itself. log_time is the sim time when the message
+rosbag2 does. Throttled copies (``topics.throttled``: the simulator's per-step topics, commands
+included, again on views steps only, for the viewer) are left out and listed as excluded: the
+recording holds each of those messages under the topic itself. log_time is the sim time when the message
 is taken: the last /clock tick the recorder has taken (what a use_sim_time node clock reads,
 without its subscription and a clock read per message, which cost 7.5 us each).
 
