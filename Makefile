@@ -9,8 +9,10 @@ PEERS  := .venv-peers
 # make test: every test, in TEST_WORKERS parallel workers (pytest-xdist; one file per worker at a
 # time, so a module's shared runs are made once); ROS tests of worker gwN run on ROS domain
 # TETHER_TEST_DOMAIN_ID + N. make test-fast: the pure tests only (no ROS process, nothing slow), in
-# TEST_WORKERS workers too.
-TEST_WORKERS ?= 2
+# TEST_WORKERS workers too. Three on this 2-core machine: a launch spends part of its time
+# waiting (processes starting, DDS discovery), which a third worker fills (measured back to back,
+# quiet: 6 min 48 s and 6 min 56 s against 8 min 3 s with two; beside a busy loop per core 9 min 41 s).
+TEST_WORKERS ?= 3
 
 .PHONY: setup demo test test-fast bench bench-peers clean
 
