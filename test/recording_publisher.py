@@ -66,9 +66,7 @@ def main():
             publish_step(node, counter, publishers, step)
             step += 1
             time.sleep(options.period)
-        counter.declare()
-        for publisher in everyone:
-            publisher.wait_for_all_acked()
+        counter.finish(recorders=1)   # the test's recorder has every message before this exits
         print(json.dumps({topic: step for topic in publishers}), flush=True)
         node.destroy_node()
 

@@ -18,6 +18,7 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 
 from tether_msgs_py.lockstep import LockstepError
+from tether_msgs_py.topics import is_throttled
 
 RCLError = _rclpy.RCLError
 BLOCKED_LIMIT_S = 30.0
@@ -72,16 +73,18 @@ class PublishedCounter:
         with it): wait until every topic it published has ``recorders`` subscribers and each
         has acknowledged all of it. A recorder finds topics by polling the graph, so one first
         published at the end (a metric) can still be unmatched (measured under load: 2 of a
-        monitor's metric messages lost). The topics that did not settle in time are logged as a
-        warning and returned."""
+        monitor's metric messages lost). Throttled copies, which recorders leave out, need only
+        the acknowledgements of whoever reads them. The topics that did not settle in time are
+        logged as a warning and returned."""
         self.declare()
         deadline = time.monotonic() + timeout_s
         unsettled = []
         for publisher in (*self._counts, self._publisher):
-            while publisher.get_subscription_count() < recorders and time.monotonic() < deadline:
+            needed = 0 if is_throttled(publisher.topic_name) else recorders
+            while publisher.get_subscription_count() < needed and time.monotonic() < deadline:
                 time.sleep(0.02)
             left = Duration(nanoseconds=max(0, int((deadline - time.monotonic()) * 1e9)))
-            if publisher.get_subscription_count() < recorders or not publisher.wait_for_all_acked(left):
+            if publisher.get_subscription_count() < needed or not publisher.wait_for_all_acked(left):
                 unsettled.append(publisher.topic_name)
         if unsettled:
             self._node.get_logger().warning(f'not acknowledged by {recorders} recorder(s) before exit: {unsettled}')

@@ -214,11 +214,7 @@ class SimulatorLoop:
         self._publish_status(FINISHED, snap)
         print(f'{RUN_FINISHED} {snap.step}', flush=True)   # for the launcher: what ends now was done
         self.stats.t, self.stats.wall_s = snap.t, time.monotonic() - wall0
-        self.counter.declare()
-        for p in (*self._state_pubs.values(), *self._applied_pubs.values(), self._status_pub,
-                  self._tf_pub, self._tf_static_pub, self.counter.publisher,
-                  *filter(None, [self._measured_pub]), *self._measured_view_pubs.values()):
-            p.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # the last step reaches monitor and recorder before exit
+        self.counter.finish(self.description.recorders)   # the last step reaches monitor and recorder
         return self.stats
 
     def _report_progress(self, snap, wall0: float) -> None:
