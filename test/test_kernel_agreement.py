@@ -240,6 +240,60 @@ def test_half_spring_law_in_the_kernel_is_its_numpy_reference_bit_for_bit(topolo
     assert fired > 0
 
 
+class PythonStages:
+    """A half-spring law without ``kernel_half_spring``: the simulation asks it from Python."""
+
+    def __init__(self, law):
+        self.law, self.thrust_n = law, law.thrust_n
+
+    def command(self, snap):
+        return self.law.command(snap)
+
+    def firing(self, length, unstretched):
+        return self.law.firing(length, unstretched)
+
+
+@pytest.mark.parametrize('topology', sorted(TOPOLOGIES))
+def test_half_spring_asked_at_every_stage_in_the_kernel_is_the_python_stage_path_bit_for_bit(topology):
+    """Stage evaluation (listing F.3's thrusters inside the equations of motion) of one
+    half-spring law, in one kernel call per interval against FormationSimulation's Python stage
+    loop: the same states, applied (RK4-mean) thrust and seed counts, bit for bit, with two
+    substeps an interval and the tethers slack at first so that pairs fire at some stages only."""
+    from tether_control.laws.half_spring import ThrusterHalfSpring
+    from tether_sim.fidelity import SeedStageCount
+    overrides = ['initial_conditions.rho_m=9995', 'duration=300', 'integrator.dt_s=0.5', 'control.dt_s=1.0',
+                 'formation.mass_kg=170', 'formation.hub_mass_kg=260']
+    setup = build_formation(load_scenario('tethers_lp40', TOPOLOGIES[topology] + overrides))
+    law = ThrusterHalfSpring(thrust_n=1.5, deadband_m=0.05)
+    runs = []
+    for laws in ([law], [PythonStages(law)]):
+        sim, count = FormationSimulation(setup), SeedStageCount(laws, setup.dt)
+        assert (sim._kernel_half_spring(laws, count) is not None) == (laws[0] is law)
+        states, applied = [], []
+        while not sim.done:
+            sim.advance(stage_laws=laws, on_stage=count)
+            states.append(sim.y.copy())
+            applied.append(sim.applied_thrust.copy())
+        runs.append((np.array(states), np.array(applied), count.num_firings, count.delta_v))
+    (y_k, f_k, n_k, dv_k), (y_p, f_p, n_p, dv_p) = runs
+    assert n_k > 0 and (n_k, dv_k) == (n_p, dv_p)
+    assert np.array_equal(y_k, y_p) and np.array_equal(f_k, f_p)
+
+
+def test_the_kernel_leaves_stage_evaluation_to_python_where_it_could_differ():
+    """A thrust limit a body's tethers could sum past, two laws, or a stage observer other than
+    the listing's count: the Python stage loop, which clamps, combines and calls as it says."""
+    from tether_control.laws.half_spring import ThrusterHalfSpring
+    from tether_sim.fidelity import SeedStageCount
+    law = ThrusterHalfSpring(thrust_n=2.0)
+    sim = FormationSimulation(build_formation(load_scenario('tethers_lp40', ['control.thrust_limit_n=3.9'])))
+    assert sim._kernel_half_spring([law], None) is None   # two tethers a body: 4 N could pass 3.9 N
+    sim = FormationSimulation(build_formation(load_scenario('tethers_lp40')))
+    assert sim._kernel_half_spring([law], SeedStageCount([law], 1.0)) is law
+    assert sim._kernel_half_spring([law, law], None) is None
+    assert sim._kernel_half_spring([law], lambda snap, thrust: None) is None
+
+
 def test_half_spring_kernel_refuses_arrays_it_cannot_read():
     k, pos, pairs = kernel.module(), np.zeros((3, 3)), np.array([[0, 1], [1, 2]], np.int64)
     with pytest.raises(ValueError, match='pairs: a body index out of range'):
@@ -248,3 +302,31 @@ def test_half_spring_kernel_refuses_arrays_it_cannot_read():
         k.half_spring(pos, pairs, np.ones(2), np.ones(3), 0.1, 2.0, np.empty((3, 3)))
     with pytest.raises(ValueError, match='out'):
         k.half_spring(pos, pairs, np.ones(2), np.ones(2), 0.1, 2.0, np.empty((2, 3)))
+
+
+@pytest.mark.parametrize('preset', ['thrusters_only_circular', 'thrusters_only_projected_circular'])
+@pytest.mark.parametrize('speed_up', [1.0, 1.04])   # 1.04: every orbit eccentric, e ~ 0.08
+def test_reference_orbit_of_one_instant_in_the_kernel_agrees_with_its_numpy_code(preset, speed_up):
+    """kepler and hill_state of one instant (the formation-keeping law asks them at every
+    command) against their numpy code, at 1,001 times over a month: positions to 1e-12 of the
+    orbit radius, velocities to 1e-12 of the orbit speed, the frame to 1e-14."""
+    from tether_sim.core import relative_orbit as ro
+    setup = build_formation(load_scenario(preset))
+    r0, v0, m = setup.initial_state[0], setup.initial_state[1] * speed_up, setup.masses
+    scale_r, scale_v = np.linalg.norm(r0, axis=1).max(), np.linalg.norm(v0, axis=1).max()
+    for t in np.linspace(-3.0e4, 2.6e6, 1001):
+        r, v = ro.kepler(r0, v0, t)
+        r_ref, v_ref = ro.kepler_reference(r0, v0, t)
+        assert np.abs(r - r_ref).max() <= 1e-12 * scale_r and np.abs(v - v_ref).max() <= 1e-12 * scale_v
+        compiled, reference = ro.hill_state(r, v, m), ro.hill_state_reference(r, v, m)
+        assert np.abs(compiled[0] - reference[0]).max() <= 1e-12 * scale_r
+        assert np.abs(compiled[1] - reference[1]).max() <= 1e-12 * scale_v
+        assert np.abs(compiled[2] - reference[2]).max() <= 1e-14
+
+
+def test_kepler_in_the_kernel_refuses_an_unbound_orbit_as_the_numpy_code_does():
+    from tether_sim.core import relative_orbit as ro
+    r0, v0 = np.array([[7.0e6, 0.0, 0.0]]), np.array([[0.0, 11.0e3, 0.0]])   # past escape speed
+    for kepler in (ro.kepler, ro.kepler_reference):
+        with pytest.raises(ValueError, match='not on a bound orbit'):
+            kepler(r0, v0, 10.0)

@@ -112,3 +112,10 @@ class SeedStageCount:
                 i, j = snap.tether_pairs[fire].T
                 self.num_firings += 2 * int(fire.sum())
                 self.delta_v += law.thrust_n * float(np.sum(1.0 / snap.masses[i] + 1.0 / snap.masses[j])) * self.dt
+
+    def kernel_counts(self, firing_tethers: int, delta_v: float) -> None:
+        """Take what the kernel counted while it asked this count's one law at every stage
+        itself: the firing tethers summed over the stages, and delta_v after them (the same
+        sums as ``__call__``, in the same order)."""
+        self.num_firings += 2 * firing_tethers
+        self.delta_v = delta_v

@@ -22,6 +22,12 @@ class ThrusterHalfSpring:
         self.deadband_m = deadband_m
         self._pairs, self._pairs64 = None, None
 
+    @property
+    def kernel_half_spring(self) -> tuple[float, float]:
+        """(F_t, Q_d): what the kernel needs to ask this law at every RK4 stage itself
+        (FormationSimulation._kernel_half_spring; the seed fidelity's stage evaluation)."""
+        return self.thrust_n, self.deadband_m
+
     def firing(self, length: np.ndarray, unstretched: np.ndarray) -> np.ndarray:
         """Which tethers' thruster pairs fire: rho_ij < rho_o - Q_d (eq 6.3)."""
         return length < unstretched - self.deadband_m

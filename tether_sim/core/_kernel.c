@@ -143,6 +143,109 @@ static void rk4(const FormationKernel *K, Py_ssize_t b, const double *y0, const 
     }
 }
 
+/* Thrusters as half-springs (eq 6.3) at positions p (N, 3): a tether with rho_ij < rho_o - Q_d
+ * pushes its bodies apart along r_ij = R_j - R_i with F_t each; out (N, 3) gets each body's sum
+ * over its tethers, in tether order. The same operations as the law's numpy reference
+ * (tether_control/laws/half_spring.py), in the same order, so both give the same bits. If
+ * inv_mass is given, it receives 1/m_i + 1/m_j of each firing tether, in tether order (the
+ * listing's delta-V bookkeeping, fidelity.SeedStageCount). Returns how many tethers fire. */
+static Py_ssize_t half_spring_thrust(const double *p, const int64_t *pairs, Py_ssize_t n, Py_ssize_t m,
+                                     const double *length, const double *rho_o, double deadband,
+                                     double thrust, double *out, const double *mass, double *inv_mass)
+{
+    Py_ssize_t fired = 0;
+    memset(out, 0, sizeof(double) * 3 * n);
+    for (Py_ssize_t t = 0; t < m; t++) {
+        if (!(length[t] < rho_o[t] - deadband)) continue;
+        int64_t i = pairs[2 * t], j = pairs[2 * t + 1];
+        if (inv_mass) inv_mass[fired] = 1.0 / mass[i] + 1.0 / mass[j];
+        fired++;
+        const double *a = p + 3 * i, *b = p + 3 * j;
+        double r0 = b[0] - a[0], r1 = b[1] - a[1], r2 = b[2] - a[2];
+        double norm = sqrt(r0 * r0 + r1 * r1 + r2 * r2);
+        double f[3] = {thrust * (r0 / norm), thrust * (r1 / norm), thrust * (r2 / norm)};
+        double *oi = out + 3 * i, *oj = out + 3 * j;
+        for (int k = 0; k < 3; k++) {
+            oi[k] -= f[k];
+            oj[k] += f[k];
+        }
+    }
+    return fired;
+}
+
+/* numpy's sum of a contiguous float64 array (pairwise, 8 accumulators, blocks of 128), so a
+ * sum taken here has the bits np.sum gives the same numbers. */
+static double numpy_sum(const double *a, Py_ssize_t n)
+{
+    if (n < 8) {
+        double res = 0.0;
+        for (Py_ssize_t i = 0; i < n; i++) res += a[i];
+        return res;
+    }
+    if (n <= 128) {
+        double r[8];
+        Py_ssize_t i;
+        for (int j = 0; j < 8; j++) r[j] = a[j];
+        for (i = 8; i < n - (n % 8); i += 8)
+            for (int j = 0; j < 8; j++) r[j] += a[i + j];
+        double res = ((r[0] + r[1]) + (r[2] + r[3])) + ((r[4] + r[5]) + (r[6] + r[7]));
+        for (; i < n; i++) res += a[i];
+        return res;
+    }
+    Py_ssize_t n2 = n / 2;
+    n2 -= n2 % 8;
+    return numpy_sum(a, n2) + numpy_sum(a + n2, n - n2);
+}
+
+/* `substeps` RK4 steps of scenario 0 with the half-spring law evaluated on every stage's own
+ * state, as FormationSimulation._stage_interval does in Python with one ThrusterHalfSpring
+ * (listing F.3 fired its thrusters inside its equations of motion): the stage's tether lengths,
+ * its thrust, the derivative with that thrust (none when it is all zero), and mean (N, 3) +=
+ * the RK4 weight / substeps times it. counts[0] += firing tethers summed over the stages;
+ * counts[1] += F_t * (sum over the firing tethers of 1/m_i + 1/m_j) * dt per stage, in that
+ * order (fidelity.SeedStageCount). The same operations as the Python path, so the same bits. */
+static void rk4_half_spring(const FormationKernel *K, double *y1, const double *rho_o, double h,
+                            long substeps, double deadband, double thrust, double *mean, double dt,
+                            double *counts)
+{
+    Py_ssize_t n = K->n, m = 6 * n;
+    double *k1 = K->work, *s = k1 + m, *k = s + m, *ys = k + m, *tacc = ys + m;
+    double *len = tacc + 3 * n, *rate = len + K->t, *tens = rate + K->t, *th = tens + K->t;
+    double *inv = th + 3 * n;
+    static const double weight[4] = {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0};   /* integrators.RK4_WEIGHTS */
+    double half = 0.5 * h, sixth = h / 6.0, per_substep = 1.0 / substeps;
+    for (long step = 0; step < substeps; step++) {
+        for (int stage = 0; stage < 4; stage++) {
+            const double *y = y1;
+            double *dy = stage == 0 ? k1 : stage == 1 ? s : k;
+            if (stage > 0) {
+                const double *prev = stage == 1 ? k1 : stage == 2 ? s : k;
+                double c = stage == 3 ? h : half;
+                for (Py_ssize_t q = 0; q < m; q++) ys[q] = y1[q] + c * prev[q];
+                y = ys;
+            }
+            tethers(K, 0, y, rho_o, len, rate, tens, NULL, NULL);
+            Py_ssize_t fired = half_spring_thrust(y, K->pairs, n, K->t, len, rho_o, deadband, thrust, th,
+                                                  K->mass, inv);
+            int any = 0;
+            for (Py_ssize_t q = 0; q < 3 * n; q++) any |= th[q] != 0.0;
+            if (fired) {
+                counts[0] += (double)fired;
+                counts[1] += thrust * numpy_sum(inv, fired) * dt;
+            }
+            if (stage == 2) {   /* k2 is in s: keep it, k3 goes to k and s becomes k2 + k3 */
+                derivative(K, 0, y, rho_o, any ? th : NULL, k, tacc);
+                for (Py_ssize_t q = 0; q < m; q++) s[q] += k[q];
+            } else {
+                derivative(K, 0, y, rho_o, any ? th : NULL, dy, tacc);
+            }
+            double w = weight[stage] * per_substep;
+            for (Py_ssize_t q = 0; q < 3 * n; q++) mean[q] += w * th[q];
+        }
+        for (Py_ssize_t q = 0; q < m; q++) y1[q] = y1[q] + sixth * (k1[q] + 2.0 * s[q] + k[q]);
+    }
+}
+
 /* ---- buffers --------------------------------------------------------------------------- */
 
 /* A C-contiguous buffer of `count` items of format `fmt` ("d" or "?"), or None if allowed. */
@@ -221,7 +324,7 @@ static PyObject *kernel_new(PyTypeObject *type, PyObject *args, PyObject *kw)
     K->model = PyMem_Malloc(K->t + 1);
     K->stiffness = PyMem_Malloc(sizeof(double) * (bt + 1));
     K->damping = PyMem_Malloc(sizeof(double) * (bt + 1));
-    K->work = PyMem_Malloc(sizeof(double) * (27 * K->n + 3 * K->t + 1));
+    K->work = PyMem_Malloc(sizeof(double) * (30 * K->n + 4 * K->t + 1));   /* rk4_half_spring's layout */
     if (!K->mass || !K->pairs || !K->model || !K->stiffness || !K->damping || !K->work) {
         PyErr_NoMemory();
         goto fail;
@@ -361,6 +464,39 @@ static PyObject *kernel_rk4(FormationKernel *K, PyObject *const *args, Py_ssize_
     return PyLong_FromLong(status);
 }
 
+/* rk4_half_spring(y (1, 2, N, 3), rho_o (1, T), h, substeps, deadband, thrust, mean (N, 3), dt,
+ *                 counts (2,)): `substeps` RK4 steps of the scenario in place, the half-spring
+ * law asked at every stage (rk4_half_spring above); mean and counts are added to. One scenario. */
+static PyObject *kernel_rk4_half_spring(FormationKernel *K, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_args(nargs, 9, "rk4_half_spring") < 0) return NULL;
+    if (K->batch != 1) {
+        PyErr_SetString(PyExc_ValueError, "rk4_half_spring: one scenario only (batch 1)");
+        return NULL;
+    }
+    double h = PyFloat_AsDouble(args[2]);
+    long substeps = PyLong_AsLong(args[3]);
+    double deadband = PyFloat_AsDouble(args[4]), thrust = PyFloat_AsDouble(args[5]);
+    double dt = PyFloat_AsDouble(args[7]);
+    if (PyErr_Occurred()) return NULL;
+    if (substeps < 1) {
+        PyErr_SetString(PyExc_ValueError, "rk4_half_spring: substeps must be at least 1");
+        return NULL;
+    }
+    Py_buffer v[4];
+    memset(v, 0, sizeof v);
+    if (get_array(args[0], &v[0], "d", 6 * K->n, 1, 0, "y") < 0 ||
+        get_array(args[1], &v[1], "d", K->t, 0, 0, "rho_o") < 0 ||
+        get_array(args[6], &v[2], "d", 3 * K->n, 1, 0, "mean") < 0 ||
+        get_array(args[8], &v[3], "d", 2, 1, 0, "counts") < 0) {
+        release(v, 4);
+        return NULL;
+    }
+    rk4_half_spring(K, data(&v[0]), data(&v[1]), h, substeps, deadband, thrust, data(&v[2]), dt, data(&v[3]));
+    release(v, 4);
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef kernel_methods[] = {
     {"derivative", (PyCFunction)(void (*)(void))kernel_derivative, METH_FASTCALL,
      "derivative(y, rho_o, thrust | None, out): dy/dt of the batch (B, 2, N, 3) into out."},
@@ -369,6 +505,9 @@ static PyMethodDef kernel_methods[] = {
     {"rk4", (PyCFunction)(void (*)(void))kernel_rk4, METH_FASTCALL,
      "rk4(y0, rho_o, thrust | None, h, substeps, y1, kin | None, slack | None, max_stretch) -> "
      "status: `substeps` RK4 steps, commands held; 0 healthy, 1 non-finite, 2 overstretched."},
+    {"rk4_half_spring", (PyCFunction)(void (*)(void))kernel_rk4_half_spring, METH_FASTCALL,
+     "rk4_half_spring(y, rho_o, h, substeps, deadband, thrust, mean, dt, counts): RK4 steps in place "
+     "with the half-spring law (eq 6.3) at every stage; mean thrust and firing counts added to."},
     {NULL, NULL, 0, NULL}};
 
 static PyTypeObject FormationKernelType = {
@@ -417,17 +556,17 @@ static int get_doubles(PyObject *obj, Py_buffer *v, Py_ssize_t n, const char *wh
              && (n < 0 ? v->len % 24 == 0 : v->len == 8 * n);
     if (!ok) {
         PyBuffer_Release(v);
-        PyErr_Format(PyExc_ValueError, "half_spring: %s: expected a C-contiguous float64 array", what);
+        if (n < 0)
+            PyErr_Format(PyExc_ValueError, "%s: expected a C-contiguous float64 (N, 3) array", what);
+        else
+            PyErr_Format(PyExc_ValueError, "%s: expected %zd C-contiguous float64 items", what, n);
         return -1;
     }
     return 0;
 }
 
 /* half_spring(position (N, 3), pairs (T, 2) int64, length (T,), rho_o (T,), deadband, thrust,
-   out (N, 3)) -> whether any pair fires. Thrusters as half-springs (eq 6.3): a tether with
-   rho_ij < rho_o - Q_d pushes its bodies apart along r_ij = R_j - R_i with F_t each; out gets
-   each body's sum over its tethers. The same operations as the law's numpy reference
-   (tether_control/laws/half_spring.py), in the same order, so both give the same bits. */
+   out (N, 3)) -> whether any pair fires: half_spring_thrust of these arrays (eq 6.3). */
 static PyObject *half_spring(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
 {
     if (check_args(nargs, 7, "half_spring") < 0) return NULL;
@@ -459,23 +598,7 @@ static PyObject *half_spring(PyObject *self, PyObject *const *args, Py_ssize_t n
     if (get_doubles(args[2], &lv, m, "length", 0) < 0) goto fail_q;
     if (get_doubles(args[3], &rv, m, "rho_o", 0) < 0) goto fail_l;
     if (get_doubles(args[6], &ov, 3 * n, "out", 1) < 0) goto fail_r;
-    const double *p = pv.buf, *length = lv.buf, *rho_o = rv.buf;
-    double *out = ov.buf;
-    memset(out, 0, (size_t)ov.len);
-    int fired = 0;
-    for (Py_ssize_t t = 0; t < m; t++) {
-        if (!(length[t] < rho_o[t] - deadband)) continue;
-        fired = 1;
-        const double *a = p + 3 * pairs[2 * t], *b = p + 3 * pairs[2 * t + 1];
-        double r0 = b[0] - a[0], r1 = b[1] - a[1], r2 = b[2] - a[2];
-        double norm = sqrt(r0 * r0 + r1 * r1 + r2 * r2);
-        double f[3] = {thrust * (r0 / norm), thrust * (r1 / norm), thrust * (r2 / norm)};
-        double *oi = out + 3 * pairs[2 * t], *oj = out + 3 * pairs[2 * t + 1];
-        for (int k = 0; k < 3; k++) {
-            oi[k] -= f[k];
-            oj[k] += f[k];
-        }
-    }
+    int fired = half_spring_thrust(pv.buf, pairs, n, m, lv.buf, rv.buf, deadband, thrust, ov.buf, NULL, NULL) > 0;
     PyBuffer_Release(&ov);
     PyBuffer_Release(&rv);
     PyBuffer_Release(&lv);
@@ -492,11 +615,144 @@ fail_q:
     return NULL;
 }
 
+/* ---- the reference relative orbit (relative_orbit.py) ---------------------------------- */
+
+static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+static void cross3(const double *a, const double *b, double *out)
+{
+    out[0] = a[1] * b[2] - a[2] * b[1];
+    out[1] = a[2] * b[0] - a[0] * b[2];
+    out[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+/* numpy's float remainder (np.mod): the sign of the divisor. */
+static double numpy_mod(double a, double b)
+{
+    double mod = fmod(a, b);
+    if (mod != 0.0) {
+        if ((b < 0.0) != (mod < 0.0)) mod += b;
+    } else {
+        mod = copysign(0.0, b);
+    }
+    return mod;
+}
+
+/* relative_orbit.kepler for one body and one time: Lagrange's f and g in the eccentric-anomaly
+ * difference (Battin, chapter 4), the same formulas and Newton iterations as the numpy code. */
+static int kepler_body(const double *r0, const double *v0, double dt, double mu, int iterations,
+                       double *r_out, double *v_out)
+{
+    double r0n = sqrt(dot3(r0, r0));
+    double alpha = 2.0 / r0n - dot3(v0, v0) / mu;                  /* 1 / a */
+    if (!(alpha > 0.0)) return -1;
+    double a = 1.0 / alpha, sigma0 = dot3(r0, v0) / sqrt(mu), n = sqrt(mu * pow(alpha, 3.0));
+    double m = numpy_mod(n * dt, 2.0 * M_PI);
+    double ec = 1.0 - r0n * alpha, es = sigma0 * sqrt(alpha);      /* e cos E0, e sin E0 */
+    double e = m;
+    for (int it = 0; it < iterations; it++) {
+        double s = sin(e), c = cos(e);
+        e -= (e - ec * s + es * (1.0 - c) - m) / (1.0 - ec * c + es * s);
+    }
+    double s = sin(e), c = cos(e);
+    double r = a + (r0n - a) * c + sigma0 * sqrt(a) * s;
+    double f = 1.0 - a / r0n * (1.0 - c), g = (m - e + s) / n;     /* whole turns removed from dt */
+    double fdot = -sqrt(mu * a) / (r * r0n) * s, gdot = 1.0 - a / r * (1.0 - c);
+    for (int k = 0; k < 3; k++) {
+        r_out[k] = f * r0[k] + g * v0[k];
+        v_out[k] = fdot * r0[k] + gdot * v0[k];
+    }
+    return 0;
+}
+
+/* kepler(r0 (N, 3), v0 (N, 3), dt, mu, iterations, r (N, 3), v (N, 3)): every body's two-body
+ * state dt seconds on (relative_orbit.kepler of one time). ValueError for an unbound orbit. */
+static PyObject *kepler(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_args(nargs, 7, "kepler") < 0) return NULL;
+    double dt = PyFloat_AsDouble(args[2]), mu = PyFloat_AsDouble(args[3]);
+    long iterations = PyLong_AsLong(args[4]);
+    if (PyErr_Occurred()) return NULL;
+    Py_buffer v[4];
+    memset(v, 0, sizeof v);
+    if (get_doubles(args[0], &v[0], -1, "r0", 0) < 0) return NULL;
+    Py_ssize_t n = v[0].len / 24;
+    if (get_doubles(args[1], &v[1], 3 * n, "v0", 0) < 0 || get_doubles(args[5], &v[2], 3 * n, "r", 1) < 0 ||
+        get_doubles(args[6], &v[3], 3 * n, "v", 1) < 0) {
+        release(v, 4);
+        return NULL;
+    }
+    int bad = 0;
+    for (Py_ssize_t i = 0; i < n && !bad; i++)
+        bad = kepler_body(data(&v[0]) + 3 * i, data(&v[1]) + 3 * i, dt, mu, (int)iterations,
+                          data(&v[2]) + 3 * i, data(&v[3]) + 3 * i);
+    release(v, 4);
+    if (bad) {
+        PyErr_SetString(PyExc_ValueError, "a body is not on a bound orbit: no reference relative orbit");
+        return NULL;
+    }
+    Py_RETURN_NONE;
+}
+
+/* hill_state(position (N, 3), velocity (N, 3), masses (N,), dr (N, 3), dv (N, 3), c (3, 3)):
+ * each body relative to the CoM in the CoM's orbit frame, its velocity as seen in that
+ * rotating frame, and the frame C^ei (relative_orbit.hill_state, eqs 5.63-5.67). */
+static PyObject *hill_state(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_args(nargs, 6, "hill_state") < 0) return NULL;
+    Py_buffer v[6];
+    memset(v, 0, sizeof v);
+    if (get_doubles(args[0], &v[0], -1, "position", 0) < 0) return NULL;
+    Py_ssize_t n = v[0].len / 24;
+    if (get_doubles(args[1], &v[1], 3 * n, "velocity", 0) < 0 || get_doubles(args[2], &v[2], n, "masses", 0) < 0 ||
+        get_doubles(args[3], &v[3], 3 * n, "dr", 1) < 0 || get_doubles(args[4], &v[4], 3 * n, "dv", 1) < 0 ||
+        get_doubles(args[5], &v[5], 9, "c", 1) < 0) {
+        release(v, 6);
+        return NULL;
+    }
+    const double *pos = data(&v[0]), *vel = data(&v[1]), *mass = data(&v[2]);
+    double *dr = data(&v[3]), *dv = data(&v[4]), *c = data(&v[5]);
+    double total = numpy_sum(mass, n), rc[3] = {0.0, 0.0, 0.0}, vc[3] = {0.0, 0.0, 0.0};
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double w = mass[i] / total;
+        for (int k = 0; k < 3; k++) {
+            rc[k] += w * pos[3 * i + k];
+            vc[k] += w * vel[3 * i + k];
+        }
+    }
+    double h[3], *e1 = c, *e2 = c + 3, *e3 = c + 6;                 /* frames.orbit_frame */
+    double rn = sqrt(dot3(rc, rc));
+    cross3(rc, vc, h);
+    double hn = sqrt(dot3(h, h)), r2 = dot3(rc, rc), omega[3];
+    for (int k = 0; k < 3; k++) {
+        e1[k] = rc[k] / rn;
+        e3[k] = h[k] / hn;
+        omega[k] = h[k] / r2;
+    }
+    cross3(e3, e1, e2);
+    for (Py_ssize_t i = 0; i < n; i++) {
+        double d[3], w[3], spin[3];
+        for (int k = 0; k < 3; k++) d[k] = pos[3 * i + k] - rc[k];
+        cross3(omega, d, spin);
+        for (int k = 0; k < 3; k++) w[k] = vel[3 * i + k] - vc[k] - spin[k];
+        for (int j = 0; j < 3; j++) {
+            dr[3 * i + j] = dot3(c + 3 * j, d);
+            dv[3 * i + j] = dot3(c + 3 * j, w);
+        }
+    }
+    release(v, 6);
+    Py_RETURN_NONE;
+}
+
 static PyMethodDef module_methods[] = {
     {"thrust_check", (PyCFunction)(void (*)(void))thrust_check, METH_FASTCALL,
      "thrust_check(thrust (N, 3)) -> (all finite, largest magnitude of the finite rows)."},
     {"half_spring", (PyCFunction)(void (*)(void))half_spring, METH_FASTCALL,
      "half_spring(position, pairs, length, rho_o, deadband, thrust, out) -> any pair fires (eq 6.3)."},
+    {"kepler", (PyCFunction)(void (*)(void))kepler, METH_FASTCALL,
+     "kepler(r0, v0, dt, mu, iterations, r, v): two-body states (N, 3) dt seconds on."},
+    {"hill_state", (PyCFunction)(void (*)(void))hill_state, METH_FASTCALL,
+     "hill_state(position, velocity, masses, dr, dv, c): CoM-relative states in the CoM's orbit frame."},
     {NULL, NULL, 0, NULL}};
 
 static struct PyModuleDef kernel_module = {

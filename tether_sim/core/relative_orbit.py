@@ -18,6 +18,7 @@ without J2 (s = 0) these are Hill's (Clohessy-Wiltshire) equations.
 """
 import numpy as np
 
+from . import kernel as compiled
 from .constants import J2, MU_EARTH, R_EARTH
 from .frames import cross, orbit_frame, to_frame
 
@@ -40,8 +41,21 @@ def kepler(r0: np.ndarray, v0: np.ndarray, dt, mu: float = MU_EARTH) -> tuple[np
     Lagrange's f and g in the eccentric-anomaly difference E (R. H. Battin, *An Introduction to
     the Mathematics and Methods of Astrodynamics*, 1999, chapter 4): Kepler's equation
     M = E - (1 - r0/a) sin E + sigma0 / sqrt(a) (1 - cos E), solved for M reduced to one turn,
-    so a month of orbits loses no precision.
+    so a month of orbits loses no precision. One time runs in the compiled kernel (the same
+    formulas, 2 us against 190 here; the formation-keeping law asks at every command), to
+    within a few ulp of :func:`kepler_reference`.
     """
+    k = compiled.module()
+    if k is None or np.ndim(dt) != 0:
+        return kepler_reference(r0, v0, dt, mu)
+    r0, v0 = np.ascontiguousarray(r0, float), np.ascontiguousarray(v0, float)
+    r, v = np.empty_like(r0), np.empty_like(v0)
+    k.kepler(r0, v0, float(dt), float(mu), NEWTON_ITERATIONS, r, v)
+    return r, v
+
+
+def kepler_reference(r0: np.ndarray, v0: np.ndarray, dt, mu: float = MU_EARTH) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`kepler` in numpy, for any shape of dt: the reference the kernel is tested against."""
     r0n = np.sqrt((r0 * r0).sum(axis=1))
     alpha = 2.0 / r0n - (v0 * v0).sum(axis=1) / mu          # 1 / a
     if (alpha <= 0.0).any():
@@ -66,7 +80,19 @@ def kepler(r0: np.ndarray, v0: np.ndarray, dt, mu: float = MU_EARTH) -> tuple[np
 
 def hill_state(position: np.ndarray, velocity: np.ndarray, masses: np.ndarray):
     """Each body's position and velocity relative to the CoM in the CoM's orbit frame (..., N, 3)
-    each, the velocity as seen in that rotating frame, and the frame C^ei (..., 3, 3) (eqs 5.63-5.67)."""
+    each, the velocity as seen in that rotating frame, and the frame C^ei (..., 3, 3) (eqs 5.63-5.67).
+    One instant (N, 3) runs in the compiled kernel, to within a few ulp of :func:`hill_state_reference`."""
+    k = compiled.module()
+    if k is None or np.ndim(position) != 2:
+        return hill_state_reference(position, velocity, masses)
+    position, velocity = np.ascontiguousarray(position, float), np.ascontiguousarray(velocity, float)
+    dr, dv, c = np.empty_like(position), np.empty_like(velocity), np.empty((3, 3))
+    k.hill_state(position, velocity, np.ascontiguousarray(masses, float), dr, dv, c)
+    return dr, dv, c
+
+
+def hill_state_reference(position: np.ndarray, velocity: np.ndarray, masses: np.ndarray):
+    """:func:`hill_state` in numpy, for any leading shape: the reference the kernel is tested against."""
     w = masses / masses.sum()
     r_c, v_c = np.einsum('n,...nk->...k', w, position), np.einsum('n,...nk->...k', w, velocity)
     c = orbit_frame(r_c, v_c)

@@ -202,11 +202,49 @@ class FormationSimulation:
     def _stage_interval(self, laws, reels_per_stage: bool, on_stage) -> np.ndarray:
         """The interval's substeps with the laws asked at every stage; the state after it."""
         h = self.setup.dt
+        if (half_spring := self._kernel_half_spring(laws, on_stage)) is not None:
+            return self._kernel_stage_interval(half_spring, on_stage)
         f, mean_thrust = self._stage_derivative(laws, reels_per_stage, on_stage)
         y = self.y
         for i in range(self.substeps):
             y = rk4_step(f, self.t + i * h, y, h)
         self.applied_thrust = mean_thrust
+        self._held_thrust = None
+        return y
+
+    def _kernel_half_spring(self, laws, on_stage):
+        """The one law when the kernel can ask it at every stage itself, else None.
+
+        That is a single half-spring law (``kernel_half_spring``: its (F_t, Q_d)) on a point-mass
+        formation with the kernel's RK4, where the thrust limit can never bite (no body has
+        tethers enough to sum past it) and any stage observer is the listing's count
+        (``kernel_counts``) of that law. Everything else asks the laws from Python.
+        """
+        if len(laws) != 1 or not hasattr(laws[0], 'kernel_half_spring'):
+            return None
+        k = self.dynamics.kernel
+        if k is None or isinstance(self.dynamics, LumpedTetherDynamics) or self.setup.integrator != 'rk4':
+            return None
+        if on_stage is not None and getattr(on_stage, 'kernel_counts', None) is None:
+            return None
+        thrust_n, _ = laws[0].kernel_half_spring
+        most_tethers = np.bincount(self.setup.topology.pairs.ravel(), minlength=self.setup.masses.size).max()
+        if not most_tethers * thrust_n * (1.0 + 1e-9) < self.setup.thrust_limit_n:
+            return None
+        return laws[0]
+
+    def _kernel_stage_interval(self, law, on_stage) -> np.ndarray:
+        """_stage_interval's substeps in one kernel call, the same operations in the same order."""
+        thrust_n, deadband_m = law.kernel_half_spring
+        y, mean = self.y.copy(), np.zeros_like(self.applied_thrust)
+        counts = np.zeros(2)
+        if on_stage is not None:
+            counts[1] = on_stage.delta_v
+        self.dynamics.kernel.rk4_half_spring(y, self.rho_o, self.setup.dt, self.substeps, float(deadband_m),
+                                             float(thrust_n), mean, self.setup.dt, counts)
+        if on_stage is not None:
+            on_stage.kernel_counts(int(counts[0]), float(counts[1]))
+        self.applied_thrust = mean
         self._held_thrust = None
         return y
 
