@@ -294,6 +294,27 @@ def test_the_kernel_leaves_stage_evaluation_to_python_where_it_could_differ():
     assert sim._kernel_half_spring([law], lambda snap, thrust: None) is None
 
 
+@pytest.mark.parametrize('topology', sorted(TOPOLOGIES))
+def test_sampled_half_spring_in_the_kernel_is_its_numpy_reference_bit_for_bit(topology):
+    """The pulse-modulation half-spring (half_spring_pwm.py) against its numpy code in a closed
+    loop on every topology, unequal masses, tethers slack at first: the same thrust bits every
+    step, pairs firing with forces below F_t (the stopping force) and at it."""
+    from tether_control.laws.half_spring_pwm import ThrusterHalfSpringPwm
+    overrides = ['initial_conditions.rho_m=9990', 'duration=400', 'formation.mass_kg=170', 'formation.hub_mass_kg=260']
+    setup = build_formation(load_scenario('tethers_lp40', TOPOLOGIES[topology] + overrides))
+    law, sim = ThrusterHalfSpringPwm(setup.control_dt, thrust_n=1.5, deadband_m=0.05, recovery_s=7.0), FormationSimulation(setup)
+    forces = []
+    snap = sim.snapshot()
+    while not sim.done:
+        compiled, reference = law.command(snap).thrust, law.reference(snap).thrust
+        assert np.array_equal(compiled, reference), snap.step
+        forces.append(law.pair_force(snap))
+        sim.apply(Command(thrust=compiled))
+        snap = sim.advance()
+    forces = np.concatenate(forces)
+    assert (forces == 1.5).any() and ((forces > 0.0) & (forces < 1.5)).any()
+
+
 def test_half_spring_kernel_refuses_arrays_it_cannot_read():
     k, pos, pairs = kernel.module(), np.zeros((3, 3)), np.array([[0, 1], [1, 2]], np.int64)
     with pytest.raises(ValueError, match='pairs: a body index out of range'):
@@ -302,6 +323,12 @@ def test_half_spring_kernel_refuses_arrays_it_cannot_read():
         k.half_spring(pos, pairs, np.ones(2), np.ones(3), 0.1, 2.0, np.empty((3, 3)))
     with pytest.raises(ValueError, match='out'):
         k.half_spring(pos, pairs, np.ones(2), np.ones(2), 0.1, 2.0, np.empty((2, 3)))
+    with pytest.raises(ValueError, match='half_spring_pwm: pairs: a body index out of range'):
+        k.half_spring_pwm(pos, np.array([[0, 3]], np.int64), np.ones(3), np.ones(1), np.ones(1), np.ones(1),
+                          0.1, 2.0, 0.1, 10.0, np.empty((3, 3)))
+    with pytest.raises(ValueError, match='rate'):
+        k.half_spring_pwm(pos, pairs, np.ones(3), np.ones(2), np.ones(3), np.ones(2), 0.1, 2.0, 0.1, 10.0,
+                          np.empty((3, 3)))
 
 
 @pytest.mark.parametrize('preset', ['thrusters_only_circular', 'thrusters_only_projected_circular'])

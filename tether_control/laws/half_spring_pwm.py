@@ -22,6 +22,7 @@ import numpy as np
 
 from tether_msgs_py.conversions import THRUST
 from tether_msgs_py.description import FORMATION
+from tether_sim.core import kernel
 from tether_sim.core.batch_snapshot import BatchCommand, BatchSnapshot, pair_forces_on_bodies
 from tether_sim.core.snapshot import Command, FormationSnapshot
 from tether_sim.fields import Field
@@ -33,6 +34,7 @@ class ThrusterHalfSpringPwm:
     def __init__(self, control_dt: float, thrust_n: float = 2.0, deadband_m: float = 0.1,
                  recovery_s: float = 10.0):
         self.dt, self.thrust_n, self.deadband_m, self.recovery_s = control_dt, thrust_n, deadband_m, recovery_s
+        self._pairs, self._pairs64 = None, None
 
     def pair_force(self, snap: FormationSnapshot) -> np.ndarray:
         """(T,) mean force of each tether's pair over the coming interval, >= 0 (pushing apart)."""
@@ -45,6 +47,23 @@ class ThrusterHalfSpringPwm:
         return np.where(fire, np.minimum(mu * (target - rate) / self.dt, self.thrust_n), 0.0)
 
     def command(self, snap: FormationSnapshot) -> Command:
+        """The pairs' forces on their bodies. The compiled kernel does it in one call (4 us
+        against 60 here; the same operations in the same order, so the same bits: the firing
+        pattern is chaotic, docs/findings.md); ``reference`` is the numpy code, run where the
+        kernel is not built or not asked for (TETHER_KERNEL=numpy)."""
+        k = kernel.module()
+        arrays = (snap.position, snap.masses, snap.tether_length, snap.tether_rate, snap.unstretched_length)
+        if k is None or not all(a.flags.c_contiguous and a.dtype == np.float64 for a in arrays):
+            return self.reference(snap)
+        if snap.tether_pairs is not self._pairs:   # one formation per run: converted once
+            self._pairs, self._pairs64 = snap.tether_pairs, np.ascontiguousarray(snap.tether_pairs, np.int64)
+        out = np.empty(snap.position.shape)
+        k.half_spring_pwm(snap.position, self._pairs64, snap.masses, snap.tether_length, snap.tether_rate,
+                          snap.unstretched_length, float(self.dt), float(self.thrust_n), float(self.deadband_m),
+                          float(self.recovery_s), out)
+        return Command(thrust=out)
+
+    def reference(self, snap: FormationSnapshot) -> Command:
         force = self.pair_force(snap)
         thrust = np.zeros_like(snap.position)
         fire = force > 0.0

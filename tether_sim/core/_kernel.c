@@ -615,6 +615,78 @@ fail_q:
     return NULL;
 }
 
+/* numpy's maximum and minimum of float64 (a NaN in the first wins; equal: the second). */
+static double numpy_maximum(double a, double b) { return isnan(a) ? a : (a > b ? a : b); }
+static double numpy_minimum(double a, double b) { return isnan(a) ? a : (a < b ? a : b); }
+
+/* half_spring_pwm(position (N, 3), pairs (T, 2) int64, masses (N,), length (T,), rate (T,),
+   rho_o (T,), dt, thrust, deadband, recovery, out (N, 3)) -> whether any pair fires. The
+   sampled-data half-spring (tether_control/laws/half_spring_pwm.py, section 6.1, eqs 5.51-5.52):
+   a pair whose free drift rho + rho_dot dt ends below rho_o - Q_d, and that is not already
+   separating at (rho_o - Q_d - rho) / T_r, gets the mean force min(mu (v* - rho_dot) / dt, F_t)
+   along r_ij. The law's numpy operations in their order (np.add.at adds every pair's -u to its
+   i first, then every +u to its j), so both give the same bits. */
+static PyObject *half_spring_pwm(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
+{
+    if (check_args(nargs, 11, "half_spring_pwm") < 0) return NULL;
+    double dt = PyFloat_AsDouble(args[6]), thrust = PyFloat_AsDouble(args[7]);
+    double deadband = PyFloat_AsDouble(args[8]), recovery = PyFloat_AsDouble(args[9]);
+    if (PyErr_Occurred()) return NULL;
+    Py_buffer v[7];
+    memset(v, 0, sizeof v);
+    if (get_doubles(args[0], &v[0], -1, "position", 0) < 0) return NULL;
+    Py_ssize_t n = v[0].len / 24;
+    if (PyObject_GetBuffer(args[1], &v[1], PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        release(v, 7);
+        return NULL;
+    }
+    if (v[1].itemsize != 8 || v[1].len % 16 || !v[1].format || strpbrk(v[1].format, "lq") == NULL) {
+        release(v, 7);
+        PyErr_SetString(PyExc_ValueError, "half_spring_pwm: pairs: expected a C-contiguous (T, 2) int64 array");
+        return NULL;
+    }
+    Py_ssize_t m = v[1].len / 16;
+    const int64_t *pairs = v[1].buf;
+    for (Py_ssize_t t = 0; t < 2 * m; t++)
+        if (pairs[t] < 0 || pairs[t] >= n) {
+            release(v, 7);
+            PyErr_SetString(PyExc_ValueError, "half_spring_pwm: pairs: a body index out of range");
+            return NULL;
+        }
+    if (get_doubles(args[2], &v[2], n, "masses", 0) < 0 || get_doubles(args[3], &v[3], m, "length", 0) < 0 ||
+        get_doubles(args[4], &v[4], m, "rate", 0) < 0 || get_doubles(args[5], &v[5], m, "rho_o", 0) < 0 ||
+        get_doubles(args[10], &v[6], 3 * n, "out", 1) < 0) {
+        release(v, 7);
+        return NULL;
+    }
+    const double *p = data(&v[0]), *mass = data(&v[2]), *rho = data(&v[3]), *rate = data(&v[4]),
+                 *rho_o = data(&v[5]);
+    double *out = data(&v[6]);
+    memset(out, 0, sizeof(double) * 3 * n);
+    int fired = 0;
+    for (int side = 0; side < 2; side++)   /* every pair's i, then every pair's j (np.add.at) */
+        for (Py_ssize_t t = 0; t < m; t++) {
+            double floor = rho_o[t] - deadband;
+            double target = numpy_maximum(floor - rho[t], 0.0) / recovery;
+            if (!((rho[t] + rate[t] * dt < floor) && (rate[t] < target))) continue;
+            int64_t i = pairs[2 * t], j = pairs[2 * t + 1];
+            double mu = mass[i] * mass[j] / (mass[i] + mass[j]);
+            double force = numpy_minimum(mu * (target - rate[t]) / dt, thrust);
+            if (!(force > 0.0)) continue;
+            fired = 1;
+            const double *a = p + 3 * i, *b = p + 3 * j;
+            double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+            double scale = force / sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+            double *o = out + 3 * (side == 0 ? i : j);
+            for (int k = 0; k < 3; k++) {
+                double uk = u[k] * scale;
+                o[k] += side == 0 ? -uk : uk;
+            }
+        }
+    release(v, 7);
+    return PyBool_FromLong(fired);
+}
+
 /* ---- the reference relative orbit (relative_orbit.py) ---------------------------------- */
 
 static double dot3(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
@@ -749,6 +821,9 @@ static PyMethodDef module_methods[] = {
      "thrust_check(thrust (N, 3)) -> (all finite, largest magnitude of the finite rows)."},
     {"half_spring", (PyCFunction)(void (*)(void))half_spring, METH_FASTCALL,
      "half_spring(position, pairs, length, rho_o, deadband, thrust, out) -> any pair fires (eq 6.3)."},
+    {"half_spring_pwm", (PyCFunction)(void (*)(void))half_spring_pwm, METH_FASTCALL,
+     "half_spring_pwm(position, pairs, masses, length, rate, rho_o, dt, thrust, deadband, recovery, out) "
+     "-> any pair fires: the sampled-data half-spring."},
     {"kepler", (PyCFunction)(void (*)(void))kepler, METH_FASTCALL,
      "kepler(r0, v0, dt, mu, iterations, r, v): two-body states (N, 3) dt seconds on."},
     {"hill_state", (PyCFunction)(void (*)(void))hill_state, METH_FASTCALL,
