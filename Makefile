@@ -22,9 +22,7 @@ $(STAMP): requirements.txt requirements-cluster.txt setup.py setup.cfg package.x
           interfaces/tf2_msgs/msg/TFMessage.idl
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet pip==26.3
-	# --no-compile: pip's byte-compiling of every installed file was half of setup (31.6 s against
-	# 14.3 s, measured); Python compiles the modules a run imports the first time it imports them
-	$(BIN)/python -m pip install --quiet --no-compile -r requirements.txt -r requirements-cluster.txt   # with the cluster extra
+	$(BIN)/python -m pip install --quiet -r requirements.txt -r requirements-cluster.txt   # with the cluster extra
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	$(BIN)/python tools/build_tf2_msgs.py   # tf2_msgs: the index has no wheel of it (needs gcc, g++)
 	touch $(STAMP)
