@@ -22,18 +22,30 @@ $(STAMP): requirements.txt requirements-cluster.txt setup.py setup.cfg package.x
           interfaces/tf2_msgs/msg/TFMessage.idl
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet pip==26.3
-	$(BIN)/python -m pip install --quiet -r requirements.txt -r requirements-cluster.txt   # with the cluster extra
+	$(BIN)/python -m pip install --quiet --no-compile -r requirements.txt -r requirements-cluster.txt   # with the cluster extra
 	$(BIN)/python -m pip install --quiet --no-deps --no-build-isolation -e .
 	$(BIN)/python tools/build_tf2_msgs.py   # tf2_msgs: the index has no wheel of it (needs gcc, g++)
+	# Byte-compiled here, on every core (pip does it on one: 31.6 s against 13.9 + 8.9 s,
+	# measured); not left to first imports, since PYTHONDONTWRITEBYTECODE=1 (set on this
+	# machine) would make every process of the suite compile numpy and rclpy again.
+	$(BIN)/python -m compileall -q -j 0 "$$($(BIN)/python -c 'import sysconfig; print(sysconfig.get_path("purelib"))')"
 	touch $(STAMP)
 
+# The project's own modules byte-compiled before a run (compileall skips what is current): with
+# PYTHONDONTWRITEBYTECODE=1, as on this machine, every process would compile them at each start
+# (0.07 s of the simulator node's 0.38 s import, measured; the suite starts some hundreds).
+BYTECODE := $(BIN)/python -m compileall -q tether_sim tether_control tether_msgs_py
+
 demo: setup
+	$(BYTECODE)
 	$(BIN)/tether demo
 
 test: setup
+	$(BYTECODE)
 	$(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadfile
 
 test-fast: setup
+	$(BYTECODE)
 	TETHER_TEST_PURE=1 $(BIN)/python -m pytest -q -n $(TEST_WORKERS) --dist loadfile -m 'not ros and not slow'
 
 bench: setup
