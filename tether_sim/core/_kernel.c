@@ -565,6 +565,30 @@ static int get_doubles(PyObject *obj, Py_buffer *v, Py_ssize_t n, const char *wh
     return 0;
 }
 
+/* A C-contiguous (T, 2) int64 buffer of body indices below n_bodies: T, or -1 with a ValueError
+ * naming the function `fn` (the view is released then). */
+static Py_ssize_t get_pairs(PyObject *obj, Py_buffer *v, Py_ssize_t n_bodies, const char *fn)
+{
+    if (PyObject_GetBuffer(obj, v, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+        v->obj = NULL;
+        return -1;
+    }
+    const char *why = NULL;
+    if (v->itemsize != 8 || v->len % 16 || !v->format || strpbrk(v->format, "lq") == NULL)
+        why = "expected a C-contiguous (T, 2) int64 array";
+    const int64_t *pairs = v->buf;
+    for (Py_ssize_t t = 0; !why && t < v->len / 8; t++)
+        if (pairs[t] < 0 || pairs[t] >= n_bodies)
+            why = "a body index out of range";
+    if (why) {
+        PyBuffer_Release(v);
+        v->obj = NULL;
+        PyErr_Format(PyExc_ValueError, "%s: pairs: %s", fn, why);
+        return -1;
+    }
+    return v->len / 16;
+}
+
 /* half_spring(position (N, 3), pairs (T, 2) int64, length (T,), rho_o (T,), deadband, thrust,
    out (N, 3)) -> whether any pair fires: half_spring_thrust of these arrays (eq 6.3). */
 static PyObject *half_spring(PyObject *self, PyObject *const *args, Py_ssize_t nargs)
@@ -572,47 +596,19 @@ static PyObject *half_spring(PyObject *self, PyObject *const *args, Py_ssize_t n
     if (check_args(nargs, 7, "half_spring") < 0) return NULL;
     double deadband = PyFloat_AsDouble(args[4]), thrust = PyFloat_AsDouble(args[5]);
     if (PyErr_Occurred()) return NULL;
-    Py_buffer pv, qv, lv, rv, ov;
-    if (get_doubles(args[0], &pv, -1, "position", 0) < 0) return NULL;
-    Py_ssize_t n = pv.len / 24;
-    if (PyObject_GetBuffer(args[1], &qv, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
-        PyBuffer_Release(&pv);
+    Py_buffer v[5];
+    memset(v, 0, sizeof v);
+    if (get_doubles(args[0], &v[0], -1, "position", 0) < 0) return NULL;
+    Py_ssize_t n = v[0].len / 24, m = get_pairs(args[1], &v[1], n, "half_spring");
+    if (m < 0 || get_doubles(args[2], &v[2], m, "length", 0) < 0 || get_doubles(args[3], &v[3], m, "rho_o", 0) < 0 ||
+        get_doubles(args[6], &v[4], 3 * n, "out", 1) < 0) {
+        release(v, 5);
         return NULL;
     }
-    if (qv.itemsize != 8 || qv.len % 16 || !qv.format || strpbrk(qv.format, "lq") == NULL) {
-        PyBuffer_Release(&pv);
-        PyBuffer_Release(&qv);
-        PyErr_SetString(PyExc_ValueError, "half_spring: pairs: expected a C-contiguous (T, 2) int64 array");
-        return NULL;
-    }
-    Py_ssize_t m = qv.len / 16;
-    const int64_t *pairs = qv.buf;
-    for (Py_ssize_t t = 0; t < 2 * m; t++) {
-        if (pairs[t] < 0 || pairs[t] >= n) {
-            PyBuffer_Release(&pv);
-            PyBuffer_Release(&qv);
-            PyErr_SetString(PyExc_ValueError, "half_spring: pairs: a body index out of range");
-            return NULL;
-        }
-    }
-    if (get_doubles(args[2], &lv, m, "length", 0) < 0) goto fail_q;
-    if (get_doubles(args[3], &rv, m, "rho_o", 0) < 0) goto fail_l;
-    if (get_doubles(args[6], &ov, 3 * n, "out", 1) < 0) goto fail_r;
-    int fired = half_spring_thrust(pv.buf, pairs, n, m, lv.buf, rv.buf, deadband, thrust, ov.buf, NULL, NULL) > 0;
-    PyBuffer_Release(&ov);
-    PyBuffer_Release(&rv);
-    PyBuffer_Release(&lv);
-    PyBuffer_Release(&qv);
-    PyBuffer_Release(&pv);
+    int fired = half_spring_thrust(data(&v[0]), v[1].buf, n, m, data(&v[2]), data(&v[3]), deadband, thrust,
+                                   data(&v[4]), NULL, NULL) > 0;
+    release(v, 5);
     return PyBool_FromLong(fired);
-fail_r:
-    PyBuffer_Release(&rv);
-fail_l:
-    PyBuffer_Release(&lv);
-fail_q:
-    PyBuffer_Release(&qv);
-    PyBuffer_Release(&pv);
-    return NULL;
 }
 
 /* numpy's maximum and minimum of float64 (a NaN in the first wins; equal: the second). */
@@ -636,23 +632,12 @@ static PyObject *half_spring_pwm(PyObject *self, PyObject *const *args, Py_ssize
     memset(v, 0, sizeof v);
     if (get_doubles(args[0], &v[0], -1, "position", 0) < 0) return NULL;
     Py_ssize_t n = v[0].len / 24;
-    if (PyObject_GetBuffer(args[1], &v[1], PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) {
+    Py_ssize_t m = get_pairs(args[1], &v[1], n, "half_spring_pwm");
+    if (m < 0) {
         release(v, 7);
         return NULL;
     }
-    if (v[1].itemsize != 8 || v[1].len % 16 || !v[1].format || strpbrk(v[1].format, "lq") == NULL) {
-        release(v, 7);
-        PyErr_SetString(PyExc_ValueError, "half_spring_pwm: pairs: expected a C-contiguous (T, 2) int64 array");
-        return NULL;
-    }
-    Py_ssize_t m = v[1].len / 16;
     const int64_t *pairs = v[1].buf;
-    for (Py_ssize_t t = 0; t < 2 * m; t++)
-        if (pairs[t] < 0 || pairs[t] >= n) {
-            release(v, 7);
-            PyErr_SetString(PyExc_ValueError, "half_spring_pwm: pairs: a body index out of range");
-            return NULL;
-        }
     if (get_doubles(args[2], &v[2], n, "masses", 0) < 0 || get_doubles(args[3], &v[3], m, "length", 0) < 0 ||
         get_doubles(args[4], &v[4], m, "rate", 0) < 0 || get_doubles(args[5], &v[5], m, "rho_o", 0) < 0 ||
         get_doubles(args[10], &v[6], 3 * n, "out", 1) < 0) {

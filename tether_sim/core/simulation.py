@@ -201,9 +201,9 @@ class FormationSimulation:
 
     def _stage_interval(self, laws, reels_per_stage: bool, on_stage) -> np.ndarray:
         """The interval's substeps with the laws asked at every stage; the state after it."""
-        h = self.setup.dt
         if (half_spring := self._kernel_half_spring(laws, on_stage)) is not None:
             return self._kernel_stage_interval(half_spring, on_stage)
+        h = self.setup.dt
         f, mean_thrust = self._stage_derivative(laws, reels_per_stage, on_stage)
         y = self.y
         for i in range(self.substeps):
@@ -217,8 +217,9 @@ class FormationSimulation:
 
         That is a single half-spring law (``kernel_half_spring``: its (F_t, Q_d)) on a point-mass
         formation with the kernel's RK4, where the thrust limit can never bite (no body has
-        tethers enough to sum past it) and any stage observer is the listing's count
-        (``kernel_counts``) of that law. Everything else asks the laws from Python.
+        tethers enough to sum past it) and any stage observer is the listing's count of that law
+        (``fidelity.SeedStageCount``: its ``delta_v``, ``dt`` and ``kernel_counts``). Everything
+        else asks the laws from Python.
         """
         if len(laws) != 1 or not hasattr(laws[0], 'kernel_half_spring'):
             return None
@@ -237,11 +238,12 @@ class FormationSimulation:
         """_stage_interval's substeps in one kernel call, the same operations in the same order."""
         thrust_n, deadband_m = law.kernel_half_spring
         y, mean = self.y.copy(), np.zeros_like(self.applied_thrust)
-        counts = np.zeros(2)
+        counts = np.zeros(2)   # firing tethers, and the count's delta-V carried on from where it is
         if on_stage is not None:
             counts[1] = on_stage.delta_v
+        count_dt = self.setup.dt if on_stage is None else on_stage.dt   # the count charges each stage its dt
         self.dynamics.kernel.rk4_half_spring(y, self.rho_o, self.setup.dt, self.substeps, float(deadband_m),
-                                             float(thrust_n), mean, self.setup.dt, counts)
+                                             float(thrust_n), mean, count_dt, counts)
         if on_stage is not None:
             on_stage.kernel_counts(int(counts[0]), float(counts[1]))
         self.applied_thrust = mean
