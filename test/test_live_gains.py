@@ -27,7 +27,8 @@ def test_a_gain_changed_through_set_parameters_acts_from_the_next_step_and_a_bad
     sim = ros_processes.start('simulator', *node_argv('tether_sim.nodes.simulator', SCENARIO, DURATION,
                                                       params=['followers:=2', 'recorders:=1', 'step_timeout:=30.0']))
     recorder = ros_processes.start('recorder', sys.executable, '-m', 'tether_sim.nodes.recorder',
-                                   *recorder_arguments(str(record), load_scenario(SCENARIO, [DURATION]).data))
+                                   *recorder_arguments(str(record), load_scenario(SCENARIO, [DURATION]).data,
+                                                                      tap=True))
     recorder.wait_for_line('recording every topic', timeout=60)
     monitor = ros_processes.start('monitor', *node_argv('tether_sim.nodes.monitor', SCENARIO, DURATION,
                                               params=[f'series_path:={series_path}']))

@@ -16,7 +16,7 @@ from websockets.exceptions import ConnectionClosed
 from foxglove_client import FoxgloveClient, free_port, protobuf_class
 from node_suite import assert_same_series, wire_series
 from ros_helpers import refuse_in_pure_session, session_domain_id
-from tether_msgs_py import conversions as cv, parts, topics
+from tether_msgs_py import conversions as cv, parts, tap, topics
 from tether_msgs_py.description import Description
 from tether_msgs_py.transforms import Transform, cone_angle, matrix
 from tether_sim.core.metrics import orbit_and_strobo
@@ -128,9 +128,10 @@ def test_client_gets_server_info_and_every_topic_with_its_ros2msg_schema(watched
 
 def test_payloads_decode_to_the_recorded_messages(watched):
     assert watched[0].record_report["lost"] == {}
-    # the viewer's feeds, the state and the commands again on views steps, are not recorded twice
-    assert watched[0].record_report['excluded'] == sorted(topics.throttled(t) for t in (topics.STATE,
-                                                                                         topics.THRUST_COMMAND))
+    # the viewer's feeds, the state and the commands again on views steps, are not recorded
+    # twice, nor the tap that brought the recorder the run's per-step topics
+    assert watched[0].record_report['excluded'] == sorted([tap.TOPIC, *(topics.throttled(t) for t in (
+        topics.STATE, topics.THRUST_COMMAND))])
     assert not any(topics.is_throttled(t) for t in watched[3])
     _, _, got, messages, _ = watched
     compared = {}

@@ -29,7 +29,8 @@ class Description:
     masses: tuple[float, ...] = ()        # kg
     n_rotors: int = 0                     # rigid body only: 0 or 3
     beads: int = 0                        # formation only: beads per lumped-mass tether (0: massless)
-    recorders: int = 0                    # recorders that read every command topic beside the simulator
+    recorders: int = 0                    # recorders that take this simulator's tap (tether_msgs_py.tap)
+    tapped: dict = field(default_factory=dict)   # topic -> type of each per-step topic handed to them on it
     scenario: dict = field(default_factory=dict)  # fully resolved scenario, for the record
 
     def __post_init__(self):
@@ -60,9 +61,11 @@ class Description:
                    n_rotors=len(snapshot.rotor_rates), scenario=scenario or {})
 
     def to_msg(self) -> String:
-        """The JSON; ``beads`` only when there are some, so a massless run's description is
-        the one it always was, byte for byte (a reader takes a missing key as 0)."""
-        doc = {k: getattr(self, k) for k in self.__dataclass_fields__ if k != 'beads' or self.beads}
+        """The JSON; ``beads`` and ``tapped`` only when there are some, so a massless run's
+        description without recorders is the one it always was, byte for byte (a reader takes a
+        missing key as empty)."""
+        doc = {k: getattr(self, k) for k in self.__dataclass_fields__
+               if k not in ('beads', 'tapped') or getattr(self, k)}
         return String(data=json.dumps(doc))
 
     @classmethod

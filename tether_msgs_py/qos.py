@@ -47,3 +47,8 @@ MARKERS = QosSpec(100, history='keep_all')
 # tf2 listeners (reliable volatile depth 100); /tf_static is latched, as tf2's static broadcaster.
 TF = STREAM
 TF_STATIC = LATCHED
+# The recording tap (tether_msgs_py.tap): keep-all and reliable like the streams, but volatile:
+# a transient-local writer would keep its batches (up to 5,000 of up to 192 KiB) for late
+# joiners. The simulator's handshake (an empty batch its recorders acknowledge before step 0)
+# is what guarantees that none of them joins late.
+TAP = QosSpec(STREAM_DEPTH, history='keep_all', durability='volatile')

@@ -228,7 +228,8 @@ class Launch:
         self._say(f'scenario {self.scenario.name} on ROS domain {self.domain_id}; logs in {self.work}')
         if self.record:
             from tether_sim.nodes.recorder import recorder_arguments
-            rec = self._start('recorder', *recorder_arguments(self.record, self.scenario.data)[1:])
+            # tap: the simulator (recorders:=1) hands it the per-step topics (tether_msgs_py.tap)
+            rec = self._start('recorder', *recorder_arguments(self.record, self.scenario.data, tap=True)[1:])
             if not self._wait_for_line(rec, 'recording every topic', 30.0):
                 return self._finish(EXIT_FAILED, {'recorder': rec.proc.poll()})
         self._start('monitor', '-p', f'summary_path:={self.work / "summary.json"}',

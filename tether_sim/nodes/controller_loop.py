@@ -35,21 +35,21 @@ class ControllerLoop:
     def run(self) -> int:
         code = self.listener.run()
         description = self.listener.description
-        self.counter.finish(description.recorders if description is not None else 0)
+        if description is not None:
+            self.counter.finish(description.recorders, frozenset(description.tapped))
+        else:
+            self.counter.finish(0)
         return code
 
     def _announce(self, desc: Description) -> None:
-        """Command publishers now; the manifest once each has matched the simulator and every
-        recorder (``desc.recorders``). The simulator sees a recorder subscribe to a command topic
-        in its own discovery, which can run ahead of this process's: a reply written before
-        the match would never reach that recorder (measured: 34 of 200 commands lost under load)."""
+        """Command publishers now; the manifest once each has matched the simulator (recorders
+        get the commands from the simulator's tap, tether_msgs_py.tap)."""
         self._pubs = {t: self.node.create_publisher(m, t, qos.STREAM)
                       for t, m in cv.command_types(desc, self.outputs).items()}
         self._ready = self.node.create_publisher(DiagnosticArray, topics.LOCKSTEP_READY, qos.LATCHED)
-        readers = 1 + desc.recorders
 
         def announce_when_matched() -> None:
-            if all(p.get_subscription_count() >= readers for p in self._pubs.values()):
+            if all(p.get_subscription_count() >= 1 for p in self._pubs.values()):
                 self.node.destroy_timer(timer)
                 self.counter.publish(self._ready, Manifest(self.node.get_name(), tuple(self._pubs)).to_msg())
         # A wall-clock timer: sim time stands still until the run starts.

@@ -58,6 +58,11 @@ class PublishedCounter:
                                         f'a reliable subscriber has stopped taking messages') from None
         self._counts[publisher] += 1
 
+    def count(self, publisher) -> None:
+        """Count a message on ``publisher``'s topic that went to the recorders' tap only
+        (a view no DDS reader asked for, tether_msgs_py.tap)."""
+        self._counts[publisher] += 1
+
     def declare(self) -> None:
         status = DiagnosticStatus(
             level=DiagnosticStatus.OK, name=self._node.get_fully_qualified_name(),
@@ -68,24 +73,26 @@ class PublishedCounter:
         array.header.stamp = self._node.get_clock().now().to_msg()
         self._publisher.publish(array)
 
-    def finish(self, recorders: int, timeout_s: float = SETTLE_S) -> list[str]:
+    def finish(self, recorders: int, tapped=frozenset(), timeout_s: float = SETTLE_S) -> list[str]:
         """The last declaration, then, before the node exits (and its transient-local history
         with it): wait until every topic it published has ``recorders`` subscribers and each
         has acknowledged all of it. A recorder finds topics by polling the graph, so one first
         published at the end (a metric) can still be unmatched (measured under load: 2 of a
-        monitor's metric messages lost). Throttled copies, which recorders leave out, need only
-        the acknowledgements of whoever reads them. The topics that did not settle in time are
+        monitor's metric messages lost). Throttled copies, which recorders leave out, and the
+        ``tapped`` topics, which reach them through the simulator's tap, need only the
+        acknowledgements of whoever reads them. The topics that did not settle in time are
         logged as a warning and returned."""
         self.declare()
         deadline = time.monotonic() + timeout_s
         unsettled = []
         for publisher in (*self._counts, self._publisher):
-            needed = 0 if is_throttled(publisher.topic_name) else recorders
+            topic = publisher.topic_name
+            needed = 0 if is_throttled(topic) or topic in tapped else recorders
             while publisher.get_subscription_count() < needed and time.monotonic() < deadline:
                 time.sleep(0.02)
             left = Duration(nanoseconds=max(0, int((deadline - time.monotonic()) * 1e9)))
             if publisher.get_subscription_count() < needed or not publisher.wait_for_all_acked(left):
-                unsettled.append(publisher.topic_name)
+                unsettled.append(topic)
         if unsettled:
             self._node.get_logger().warning(f'not acknowledged by {recorders} recorder(s) before exit: {unsettled}')
         return unsettled

@@ -8,10 +8,18 @@ recording holds each of those messages under the topic itself. log_time is the s
 is taken: the last /clock tick the recorder has taken (what a use_sim_time node clock reads,
 without its subscription and a clock read per message, which cost 7.5 us each).
 
+With ``tap`` (how ``tether launch --record`` starts it, for a simulator started with
+``recorders``), the simulator's per-step topics and the commands it takes come from its tap
+instead (tether_msgs_py.tap), each entry written under its own topic with the entry's log time:
+the recorder then reads none of them over DDS, so it adds no delivery to the lockstep path. It
+subscribes to nothing but the simulator's description until that names the tapped topics, so
+that no message is recorded twice.
+
 Parameters: ``output`` (MCAP path, required), ``scenario`` (the resolved scenario as JSON/YAML
 text, stored in the metadata record), ``chunk_size`` (bytes before compression),
 ``max_chunk_age`` (wall seconds after which a partly filled chunk is written anyway, so slow
-runs are crash safe too), ``report`` (JSON path; default ``<output>.counts.json``).
+runs are crash safe too), ``report`` (JSON path; default ``<output>.counts.json``), ``tap``
+(bool, default false: take the simulator's tap).
 
 SIGINT and SIGTERM: stop taking new work, drain what has arrived, finish the file (summary,
 indexes), write the report, exit 0; only then does the exit watchdog's deadline run
@@ -29,13 +37,16 @@ from typing import NoReturn
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.serialization import deserialize_message
+from std_msgs.msg import String, UInt8MultiArray
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from rclpy.signals import SignalHandlerOptions
 
-from tether_msgs_py.topics import is_throttled
-from tether_sim.nodes import published_counts
+from tether_msgs_py import tap as recording_tap
+from tether_msgs_py.topics import DESCRIPTION, is_throttled
+from tether_sim.nodes import published_counts, qos
 from tether_sim.nodes.launcher_death import follow_launcher
 from tether_sim.nodes.dds_profile import use_in_this_process
 from tether_sim.nodes.exit_watchdog import ExitWatchdog
@@ -72,6 +83,7 @@ class Recorder(Node):
         scenario = self.declare_parameter('scenario', '{}').value
         chunk_size = self.declare_parameter('chunk_size', DEFAULT_CHUNK_SIZE).value
         self._max_chunk_age = self.declare_parameter('max_chunk_age', 2.0).value
+        tap = self.declare_parameter('tap', False).value
         self.report_path = (self.declare_parameter('report', '').value
                             or f'{self.output}.counts.json')
         self._writer = RecordingWriter(self.output, chunk_size=chunk_size,
@@ -81,7 +93,10 @@ class Recorder(Node):
         self._types: dict[str, str] = {}
         self._recorded: dict[str, int] = {}
         self._skipped: dict[str, str] = {}
-        self._excluded: set[str] = set()   # copies of recorded topics (topics.throttled)
+        self._excluded: set[str] = set()   # copies of recorded topics (topics.throttled), the tap
+        # topic -> type of what the simulator's tap brings; None until its description says
+        self._tapped: dict[str, str] | None = None if tap else {}
+        self._early_batches: list[bytes] = []   # tap batches taken before the description
         self._declared: dict[str, dict[str, int]] = {}
         self._next_discovery = 0.0
         self._sim_ns = 0   # the last /clock tick taken: log_time of what is taken next
@@ -89,6 +104,9 @@ class Recorder(Node):
         self.create_subscription(DiagnosticArray, published_counts.TOPIC, self._on_declaration,
                                  QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE,
                                             durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        if tap:
+            self._excluded.add(recording_tap.TOPIC)
+            self.create_subscription(UInt8MultiArray, recording_tap.TOPIC, self._on_tap, qos.TAP, raw=True)
 
     @property
     def messages_recorded(self) -> int:
@@ -103,6 +121,8 @@ class Recorder(Node):
             if is_throttled(topic):
                 self._excluded.add(topic)
                 continue
+            if self._tapped is None and topic != DESCRIPTION:
+                continue   # it may be tapped: the description says
             publishers = self.get_publishers_info_by_topic(topic)
             if publishers:  # QoS can only be adapted to offers that exist
                 self._subscribe(topic, types, publishers)
@@ -111,24 +131,42 @@ class Recorder(Node):
         type_name = types[0]
         if len(types) > 1:
             self.get_logger().warning(f'{topic} has several types {types}; recording {type_name}')
+        channel = self._add_channel(topic, type_name, publishers)
+        if channel is not None and topic not in self._tapped_topics():
+            self.create_subscription(
+                msg_definitions.message_class(type_name), topic,
+                lambda data, t=topic, c=channel: self._on_message(t, c, data), request_qos(publishers), raw=True)
+
+    def _add_channel(self, topic: str, type_name: str, publishers) -> int | None:
+        """The topic's channel (its QoS and type hash those of the publishers known so far), or
+        None when its type has no definition here or the file cannot be written."""
         try:
-            message_type = msg_definitions.message_class(type_name)
+            msg_definitions.message_class(type_name)
             channel = self._writer.add_channel(
                 topic, type_name, qos_yaml.dump([p.qos_profile for p in publishers]),
-                str(publishers[0].topic_type_hash))
+                str(publishers[0].topic_type_hash) if publishers else '')
         except msg_definitions.MessageDefinitionNotFound as exc:
             self._skipped[topic] = str(exc)
             self.get_logger().error(f'not recording {topic}: {exc}')
-            return
+            return None
         except OSError as exc:
             self._fail(exc)
-            return
+            return None
         self._channels[topic] = channel
         self._types[topic] = type_name
         self._recorded[topic] = 0
-        self.create_subscription(
-            message_type, topic, lambda data, t=topic, c=channel: self._on_message(t, c, data),
-            request_qos(publishers), raw=True)
+        return channel
+
+    def _tapped_topics(self) -> dict[str, str]:
+        return self._tapped or {}
+
+    def _tap_channel(self, topic: str) -> int | None:
+        type_name = self._tapped_topics().get(topic)
+        if type_name is None:
+            self._skipped[topic] = "in the simulator's tap but not named in its description"
+            self.get_logger().error(f'not recording {topic}: {self._skipped[topic]}')
+            return None
+        return self._add_channel(topic, type_name, self.get_publishers_info_by_topic(topic))
 
     # -- callbacks -----------------------------------------------------------------------
 
@@ -137,12 +175,40 @@ class Recorder(Node):
             return
         if topic == CLOCK_TOPIC:
             self._sim_ns = leading_stamp_ns(data) or 0
+        self._write(topic, channel, data, self._sim_ns)
+        if topic == DESCRIPTION and self._tapped is None:
+            self._tapped = json.loads(deserialize_message(data, String).data).get('tapped', {})
+            for batch in self._early_batches:
+                self._on_tap(batch)
+            self._early_batches.clear()
+
+    def _write(self, topic: str, channel: int, data: bytes, log_ns: int) -> None:
         try:
-            self._writer.write(channel, data, self._sim_ns)
+            self._writer.write(channel, data, log_ns)
         except OSError as exc:
             self._fail(exc)
             return
         self._recorded[topic] += 1
+
+    def _on_tap(self, data: bytes) -> None:
+        """A batch of the simulator's tap: each entry under its own topic, at its log time."""
+        if self.failure is not None:
+            return
+        if self._tapped is None:   # taken in the same spin as the description, before it
+            self._early_batches.append(data)
+            return
+        try:
+            for topic, log_ns, message in recording_tap.entries(data):
+                channel = self._channels.get(topic)
+                if channel is None and topic not in self._skipped:
+                    channel = self._tap_channel(topic)
+                if self.failure is not None:
+                    return
+                if channel is not None:
+                    self._sim_ns = max(self._sim_ns, log_ns)
+                    self._write(topic, channel, message, log_ns)
+        except recording_tap.MalformedBatch as exc:
+            self.get_logger().error(f'dropped the rest of a tap batch: {exc}')
 
     def _on_declaration(self, array: DiagnosticArray) -> None:
         self._declared.update(published_counts.declared_counts(array))
@@ -182,7 +248,7 @@ class Recorder(Node):
         published: dict[str, int] = {}
         for counts in self._declared.values():
             for topic, n in counts.items():
-                if not is_throttled(topic):
+                if topic not in self._excluded and not is_throttled(topic):
                     published[topic] = published.get(topic, 0) + n
         topics = {topic: {'type': self._types.get(topic, ''),
                           'recorded': self._recorded.get(topic, 0),

@@ -66,13 +66,17 @@ class OwnClock:
 
 
 def subscribe_parts(node: Node, msg_type, topic: str, callback: Callable, qos,
-                    on_malformed: Callable | None = None, with_bytes: bool = False) -> None:
+                    on_malformed: Callable | None = None, with_bytes: bool = False,
+                    taken: Callable | None = None) -> None:
     """Raw subscription whose callback gets ``(topic, part)`` (``(topic, part, data)`` with
     ``with_bytes``, for a receiver that passes the message on as it came): the CDR bytes are
     read directly (tether_msgs_py.parts), skipping rclpy's deserialization into message
     objects. Bytes that do not decode go to ``on_malformed(topic, error)`` when given (a
-    receiver facing outside senders must survive them), else the MalformedMessage propagates."""
+    receiver facing outside senders must survive them), else the MalformedMessage propagates.
+    ``taken(topic, data)``, when given, first gets every message as it came, malformed or not."""
     def take(data: bytes) -> None:
+        if taken is not None:
+            taken(topic, data)
         try:
             part = parts.decode(msg_type, data)
         except parts.MalformedMessage as err:

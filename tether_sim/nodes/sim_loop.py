@@ -43,6 +43,7 @@ from tether_msgs_py.stamps import seconds_to_ns
 from tether_sim.nodes import qos
 from tether_sim.nodes.background import Background
 from tether_sim.nodes.published_counts import PublishedCounter
+from tether_sim.nodes.recording_tap import RecordingTap, type_name
 from tether_sim.nodes.runtime import OwnClock, Waiter, subscribe_parts
 
 LOCKSTEP, REALTIME = 'lockstep', 'realtime'
@@ -109,6 +110,7 @@ class SimulatorLoop:
         self.views_every = views_every if recorders else 0
         self._view_period = 1.0 / view_rate if view_rate > 0 and not recorders else 0.0
         self._views_due, self._views_now = float('-inf'), False
+        self._step_ns = 0   # sim time of the step now out: the tap's log time of what goes with it
         self._last_progress = time.monotonic()
         self._warned: set[str] = set()   # fault kinds already logged
 
@@ -116,7 +118,7 @@ class SimulatorLoop:
         self.counter = PublishedCounter(node)   # lets a recorder check it lost nothing
         self._state_pubs = {t: pub(m, t, qos.STREAM) for t, m in wire.state_types(self.description).items()}
         self._measured_pub = None   # the sensors' snapshot, where the simulation has sensors
-        self._measured_view_pubs = {}   # and its views, for the recorder (every step, off the controllers' path)
+        self._measured_view_pubs = {}   # and its views, for the recorders (every step, off the controllers' path)
         if getattr(sim, 'sensors', None) is not None and wire.measured is not None:
             true_topic, measured_topic = wire.measured
             self._measured_pub = pub(wire.snapshot_types(self.description)[true_topic], measured_topic, qos.STREAM)
@@ -158,12 +160,26 @@ class SimulatorLoop:
         self._latest: dict[str, object] = {}   # realtime: last reply part per command topic
         self._published_at, self._expected_ns = 0.0, None   # realtime: when the step now out went, its stamp
         self._command_types = cv.command_types(self.description, wire.command_kinds)
+        self._tap, self._tapped = self._recording_tap(recorders)
         for topic, msg_type in self._command_types.items():
             subscribe_parts(node, msg_type, topic, self._on_command, qos.STREAM, self._on_malformed,
-                            with_bytes=True)
+                            with_bytes=True, taken=self._tap_command if self._tap is not None else None)
         for name, handler in ((topics.SRV_PAUSE, self._srv_pause), (topics.SRV_RESUME, self._srv_resume),
                               (topics.SRV_STEP, self._srv_step), (topics.SRV_RESET, self._srv_reset)):
             node.create_service(Trigger, name, handler)
+
+    def _recording_tap(self, recorders: int):
+        """With recorders: the tap that hands them every per-step topic (tether_msgs_py.tap),
+        named with its types in the description, and publisher -> topic of the tapped ones."""
+        if not recorders:
+            return None, {}
+        per_step = [*self._state_pubs.values(), *self._measured_view_pubs.values(), *self._applied_pubs.values(),
+                    self._tf_pub, self._clock_pub, *filter(None, (self._measured_pub, self._markers_pub))]
+        tapped = {p: p.topic_name for p in per_step}
+        types = {topic: type_name(p.msg_type) for p, topic in tapped.items()}
+        types.update({t: type_name(m) for t, m in self._command_types.items()})
+        self.description = replace(self.description, tapped=types)
+        return RecordingTap(self.node, self.counter, types), tapped
 
     # ---- protocol --------------------------------------------------------------------------
 
@@ -188,6 +204,7 @@ class SimulatorLoop:
                 self._publish_step(snap)
                 self._flush_applied()
                 if self.sim.done:
+                    self._await_last_replies(snap)
                     break
                 if self.pacing == LOCKSTEP:
                     replies = self._await_replies(snap)
@@ -207,14 +224,17 @@ class SimulatorLoop:
                 self._report_progress(snap, wall0)
         except LockstepError as err:
             self._drain_followers_only()
+            self._flush_tap(FINAL_ACK_TIMEOUT)   # the recorders keep what the run did
             self._publish_status(FAILED, self.sim.snapshot(), str(err))
             self._status_pub.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # followers learn why and stop
             raise
         self._followers_only.drain()   # every step's views out before the last status and the counts
+        self._flush_tap()
         self._publish_status(FINISHED, snap)
         print(f'{RUN_FINISHED} {snap.step}', flush=True)   # for the launcher: what ends now was done
         self.stats.t, self.stats.wall_s = snap.t, time.monotonic() - wall0
-        self.counter.finish(self.description.recorders)   # the last step reaches monitor and recorder
+        # the last step reaches monitor and recorders (the tap acknowledged)
+        self.counter.finish(self.description.recorders, frozenset(self.description.tapped))
         return self.stats
 
     def _report_progress(self, snap, wall0: float) -> None:
@@ -231,21 +251,21 @@ class SimulatorLoop:
         go out while the controllers compute (measured: with a recorder listening, the views
         made a lockstep step 0.3 ms longer)."""
         views = self._views_now = self._views_this_step(snap.step)
+        ns = self._step_ns = seconds_to_ns(snap.t)
         state = self.wire.state_wire(snap, self._previous, self._held, self.sim.control_dt, views=False)
         for topic, data in state.items():
             if topic in self._snapshot_topics:
-                self._publish(self._state_pubs[topic], data)
+                self._publish(self._state_pubs[topic], data, ns)
         shape = {t: d for t, d in state.items() if t not in self._snapshot_topics}   # e.g. the beads
         copies = {t: d for t, d in state.items() if t in self._throttle_pubs} if views else {}
         if self._measured_pub is not None:   # every step, in order: the sensors hold and delay fixes
             seen = self.sim.sensors.measure(snap)
             measured = self.wire.state_wire(seen, self._previous, self._held, self.sim.control_dt, views=False)
-            self.counter.publish(self._measured_pub, measured[self.wire.measured[0]])
-            self._followers_only.submit(self._publish_measured_views, seen)
+            self._publish(self._measured_pub, measured[self.wire.measured[0]], ns)
+            self._followers_only.submit(self._publish_measured_views, seen, ns)
             if views:
                 copies[self.wire.measured[1]] = measured[self.wire.measured[0]]
         self._previous = snap
-        ns = seconds_to_ns(snap.t)
         self.own_clock.set(ns)
         self._followers_only.submit(self._publish_views, snap, ns, views, shape, copies)
 
@@ -253,23 +273,25 @@ class SimulatorLoop:
         """In the background thread: what only followers read of one step (``shape``, every
         step), its views, the throttled copies of its topics, /tf, /clock and markers."""
         for topic, data in shape.items():
-            self._publish(self._state_pubs[topic], data)
+            self._publish(self._state_pubs[topic], data, ns)
         if views:
             self._publish_copies(copies)
             for topic, data in self.wire.views(snap).items():
-                self._publish(self._state_pubs[topic], data, views)
-            if self._tf_pub in self._heard_views:
+                self._publish(self._state_pubs[topic], data, ns, views)
+            if self._wanted(self._tf_pub):
                 frames = transforms.dynamic_transforms(self.description.kind, snap)
-                self.counter.publish(self._tf_pub, cdr.tf_message(ns, frames))
+                self._publish(self._tf_pub, cdr.tf_message(ns, frames), ns, views)
             # Markers, costly to build: on views steps that are markers_every steps apart, or
             # with each wall-rate limited set of views.
-            if self._markers_pub in self._heard_views and (self._view_period or snap.step % self.markers_every == 0):
-                self.counter.publish(self._markers_pub, self.wire.markers(snap))
-        self.counter.publish(self._clock_pub, cdr.clock(ns))
+            if self._wanted(self._markers_pub) and (self._view_period or snap.step % self.markers_every == 0):
+                self._publish(self._markers_pub, self.wire.markers(snap), ns, views)
+        self._publish(self._clock_pub, cdr.clock(ns), ns)
+        if self._tap is not None:
+            self._tap.flush_if_due()
 
     def _publish_copies(self, copies: dict) -> None:
         for topic, data in copies.items():
-            self._publish(self._throttle_pubs[topic], data, True)
+            self._publish(self._throttle_pubs[topic], data, views=True)
 
     def _add_command_copies(self) -> None:
         """Throttled copies of the command topics the controllers announced (only those: each
@@ -288,9 +310,9 @@ class SimulatorLoop:
             self._followers_only.submit(self._publish_copies, self._commands_in)
             self._commands_in = {}
 
-    def _publish_measured_views(self, seen) -> None:
+    def _publish_measured_views(self, seen, ns: int) -> None:
         for topic, data in self.wire.measured_views(seen).items():
-            self.counter.publish(self._measured_view_pubs[topic], data)
+            self._publish(self._measured_view_pubs[topic], data, ns)
 
     def _drain_followers_only(self) -> None:
         """Before the run's last status: the steps already taken reach the followers."""
@@ -314,7 +336,7 @@ class SimulatorLoop:
         (with a recorder) or the last ones went out view_period ago. A screen needs no more
         than that, and each view is a DDS write per step (a lockstep run publishes 1,000+
         steps/s; with every step's views a recorder cost 35% of the rate, measured)."""
-        if not self._heard():
+        if not self._heard() and self._tap is None:
             return False
         if self.views_every:
             return step % self.views_every == 0
@@ -324,12 +346,52 @@ class SimulatorLoop:
         self._views_due = now + self._view_period
         return True
 
-    def _publish(self, publisher, data: bytes, views: bool = False) -> None:
-        """Views for tools go out only in a step whose views go out (``views``, from
+    def _publish(self, publisher, data: bytes, ns: int = 0, views: bool = False) -> None:
+        """Views for tools go out on DDS only in a step whose views go out (``views``, from
         ``_views_this_step``) and while someone subscribes (each costs a DDS write, and the
-        same step is in /formation/state); everything else always."""
-        if publisher not in self._views or (views and publisher in self._heard_views):
+        same step is in /formation/state); everything else always. A tapped topic's message
+        also goes to the recorders' tap, stamped ``ns``: every one, the views of views steps
+        included, whoever else subscribes."""
+        on_wire = publisher not in self._views or (views and publisher in self._heard_views)
+        if on_wire:
             self.counter.publish(publisher, data)
+        topic = self._tapped.get(publisher)
+        if topic is not None and (on_wire or views):
+            if not on_wire:
+                self.counter.count(publisher)
+            self._tap.add(topic, ns, data)
+
+    def _wanted(self, view) -> bool:
+        """Whether a view that is costly to build (/tf, markers) has a reader this step."""
+        return view is not None and (view in self._heard_views or view in self._tapped)
+
+    def _tap_command(self, topic: str, data: bytes) -> None:
+        """Every message taken on a command topic, as it came, to the recorders' tap, stamped
+        with the step it answers (or, early or stale, the step out when it came)."""
+        self._tap.add(topic, self._step_ns, data)
+
+    def _flush_tap(self, ack_timeout: Duration | None = None) -> None:
+        if self._tap is not None:
+            self._tap.flush()
+            if ack_timeout is not None:
+                self._tap.publisher.wait_for_all_acked(ack_timeout)
+
+    def _await_last_replies(self, snap) -> None:
+        """With recorders, the controllers' replies to the last step (which nothing waits
+        for) are taken before the run ends, so that the tap hands them over too."""
+        if self._tap is None or self.collector is None:
+            return
+        ns = seconds_to_ns(snap.t)
+        if self.pacing == LOCKSTEP:
+            self.collector.expect(ns)
+
+        def answered() -> bool:
+            if self.pacing == LOCKSTEP:
+                return self.collector.complete
+            return all(getattr(self._latest.get(t), 'ns', None) == ns for t in self.collector.owner)
+        if not self.waiter.spin_until(answered, self.step_timeout, poll_s=0.01):
+            self._warn_once('last_replies', f'no reply to the last step (t={snap.t} s) within {self.step_timeout} s: '
+                                            f'the recording holds none')
 
     def _hold_applied(self, snap) -> None:
         """What is applied from ``snap`` on, stamped with it; published after the next step's
@@ -341,13 +403,14 @@ class SimulatorLoop:
 
     def _flush_applied(self) -> None:
         if self._applied is not None:
-            self._followers_only.submit(self._publish_applied, *self._applied)
+            self._followers_only.submit(self._publish_applied, *self._applied, self._step_ns)
         self._applied = None
 
-    def _publish_applied(self, applied, t: float, views: bool) -> None:
-        """In the background thread: the thrust (or torque) held over the interval from t."""
+    def _publish_applied(self, applied, t: float, views: bool, ns: int) -> None:
+        """In the background thread: the thrust (or torque) held over the interval from t,
+        which goes out with the step after it (sim time ns)."""
         for topic, data in self.wire.applied_wire(self.description, applied, t).items():
-            self._publish(self._applied_pubs[topic], data, views)
+            self._publish(self._applied_pubs[topic], data, ns, views)
 
     def _announce_failures(self, snap) -> None:
         """A thruster failure that acts from this interval on (core.plant.thrusters): logged, in
@@ -385,39 +448,43 @@ class SimulatorLoop:
                                 f'{topics.LOCKSTEP_READY} within {self.startup_timeout} s')
 
     def _await_subscribers(self) -> None:
-        """``followers`` (monitor, recorder) must hear step 0: transient-local history lives only
-        as long as this process, and a short run can end before a late subscriber has joined.
-        Snapshot topics also have every controller; the views for tools (formation state and
-        thrust per body and tether) only the ``recorders``, who must also have subscribed to
-        every controller's command topics (beside this simulator) before a reply goes out.
-        The description and status, already published, must also have been acknowledged by
-        everyone: a simulator killed at step 1 must not leave a recording without them."""
-        n, everyone = self.followers, self.followers + len(self.description.controllers)
+        """``followers`` (monitor, recorders) must hear step 0: transient-local history lives
+        only as long as this process, and a short run can end before a late subscriber has
+        joined. The ``recorders`` among them take the per-step topics from the tap, so they
+        must have subscribed to it; everyone else reads the snapshot topics (the controllers
+        too) and what is followed. The views for tools need no reader. The description and
+        status, already published, must also have been acknowledged by everyone: a simulator
+        killed at step 1 must not leave a recording without them; and the tap's handshake by
+        the recorders."""
+        controllers = len(self.description.controllers)
+        n = self.followers - self.recorders   # the followers that read the per-step topics over DDS
+        everyone = self.followers + controllers
         snapshot = set(self.wire.snapshot_types(self.description))
-        want = {p: self.recorders if p in self._views else everyone if t in snapshot else n
-                for t, p in (*self._state_pubs.items(), *self._applied_pubs.items())}
-        want.update({p: self.recorders for p in (self._tf_pub, self._tf_static_pub)})
+        want = {p: n + controllers if t in snapshot else n
+                for t, p in (*self._state_pubs.items(), *self._applied_pubs.items()) if p not in self._views}
         latched = (self._description_pub, self._status_pub)
         want.update({p: everyone for p in latched})
-        commands = {t: 1 + self.recorders for t in self.collector.owner}
-        count = self.node.count_subscribers
-        # With sensors each controller reads the true or the measured snapshot; recorders read both.
-        either, readers = (), everyone + self.recorders
+        want[self._tf_static_pub] = self.recorders
+        if self._tap is not None:
+            want[self._tap.publisher] = self.recorders
+        # With sensors each controller reads the true or the measured snapshot.
+        either, readers = (), n + controllers
         if self._measured_pub is not None:
             either = (self._state_pubs[self.wire.measured[0]], self._measured_pub)
             want[either[0]] = n
-            want.update({p: self.recorders for p in self._measured_view_pubs.values()})
 
         def short() -> list[str]:
             both = sum(p.get_subscription_count() for p in either)
             return sorted([f'{p.topic_name} ({p.get_subscription_count()}/{k})' for p, k in want.items()
                            if p.get_subscription_count() < k]
-                          + [f'{t} ({count(t)}/{k})' for t, k in commands.items() if count(t) < k]
                           + ([f'{" + ".join(p.topic_name for p in either)} ({both}/{readers})']
                              if either and both < readers else []))
-        if n and not self.waiter.spin_until(lambda: not short(), self.startup_timeout):
+        if self.followers and not self.waiter.spin_until(lambda: not short(), self.startup_timeout):
             raise LockstepError(f'lockstep: followers missing on {short()} within {self.startup_timeout} s')
         timeout = Duration(seconds=self.startup_timeout)
+        if self._tap is not None:
+            self._tap.handshake()
+            latched += (self._tap.publisher,)
         unacked = [p.topic_name for p in latched if not p.wait_for_all_acked(timeout)]
         if unacked:
             raise LockstepError(f'lockstep: {unacked} not acknowledged by every subscriber '
@@ -498,6 +565,9 @@ class SimulatorLoop:
         self._warn_once('malformed', f'dropped a message on {topic}: {err}')
 
     def _hold_while_paused(self) -> None:
+        if self.paused and not self._single_steps:   # a recording holds every step up to the pause
+            self._followers_only.drain()
+            self._flush_tap()
         while self.paused and not self._single_steps and not self._reset_requested:
             self.waiter.spin_once(0.1)
         self._single_steps = max(0, self._single_steps - 1)
@@ -508,6 +578,7 @@ class SimulatorLoop:
         self._latest.clear()
         self._commands_in.clear()
         self._followers_only.drain()
+        self._flush_tap()
         self._applied, self._held, self._previous = None, None, None
         self.stats = SimulatorStats(unknown_topics=self.stats.unknown_topics)   # the topics stay ignored
         return self.sim.snapshot()

@@ -6,8 +6,9 @@ scenario with a summary (exit 0). Parameters: ``scenario``, ``overrides`` (see s
 ``pacing`` (lockstep | realtime), ``rate`` (realtime factor), ``step_timeout`` and
 ``startup_timeout`` (s, lockstep), ``markers_every`` (steps, 0 = off), ``start_paused``,
 ``followers`` (how many non-controller nodes, monitor and recorder, must be listening before
-step 0 goes out), ``recorders`` (how many of them also read the views for tools: then the views,
-/tf and markers included, go out every ``views_every`` steps, default 10), ``view_rate`` (Hz of
+step 0 goes out), ``recorders`` (how many of them take the recording tap, tether_msgs_py.tap:
+the per-step topics and the commands taken, handed to them in batches, with the views, /tf and
+markers included every ``views_every`` steps, default 10), ``view_rate`` (Hz of
 wall time: without a recorder, the views go out at most this often; 0 = every step).
 """
 import json

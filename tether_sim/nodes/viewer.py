@@ -34,7 +34,7 @@ import time
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
-from tether_msgs_py import cdr, topics
+from tether_msgs_py import cdr, tap, topics
 from tether_msgs_py.description import Description
 from tether_sim.nodes import published_counts, qos
 from tether_sim.console import EXIT_OK
@@ -179,8 +179,10 @@ class Viewer:
         """Advertise new topics; read those clients subscribe to, stop reading the others."""
         for topic, types in self.node.get_topic_names_and_types():
             if topic in self._types or topic in self._skipped or not self.node.count_publishers(topic) \
-                    or topics.is_throttled(topic):
-                continue   # only this node subscribes to it (not yet one of the run), or a copy it reads for the scene
+                    or topics.is_throttled(topic) or topic == tap.TOPIC:
+                # only this node subscribes to it (not yet one of the run), a copy it reads for the
+                # scene, or the recorders' batches of the run's own topics (tether_msgs_py.tap)
+                continue
             try:
                 self.view.advertise(topic, types[0], msg_definitions.full_text(types[0]))
             except msg_definitions.MessageDefinitionNotFound as err:
