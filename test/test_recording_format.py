@@ -112,3 +112,30 @@ def test_writer_output_opens_in_mcap_reader_and_decodes_message_by_message(tmp_p
         'preset': 'half_spring_lp40', 'F_t': 2.0}
     assert metadata.metadata['package_version'] == __version__
     assert metadata.metadata['ros_distro']
+
+
+@pytest.mark.parametrize('chunk_size', [512, 256 * 1024])
+def test_messages_are_written_byte_for_byte_as_the_mcap_library_writes_them(tmp_path, chunk_size):
+    """The writer's one-pack Message records (writer._Writer), against mcap's own add_message:
+    times out of order, empty and large payloads, three channels, chunks closed mid-stream."""
+    import random
+
+    from mcap.writer import CompressionType, Writer
+
+    from tether_sim.recording.writer import _Writer
+
+    rng = random.Random(7)
+    messages = [(rng.randrange(3), rng.randrange(2**40), rng.randrange(2**40), rng.randbytes(rng.choice((0, 3, 200, 5000))))
+                for _ in range(2000)]
+
+    def write(cls, path):
+        with open(path, 'wb') as f:
+            mcap = cls(f, chunk_size=chunk_size, compression=CompressionType.ZSTD)
+            mcap.start('ros2', 'test')
+            schema = mcap.register_schema('std_msgs/msg/String', 'ros2msg', b'string data')
+            channels = [mcap.register_channel(f'/t{i}', 'cdr', schema, {}) for i in range(3)]
+            for i, (ch, log_time, publish_time, data) in enumerate(messages):
+                mcap.add_message(channels[ch], log_time, data, publish_time, sequence=i % 5)
+            mcap.finish()
+        return path.read_bytes()
+    assert write(_Writer, tmp_path / 'ours.mcap') == write(Writer, tmp_path / 'library.mcap')

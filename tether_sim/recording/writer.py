@@ -16,6 +16,8 @@ import os
 import struct
 from collections.abc import Mapping
 
+from mcap.opcode import Opcode
+from mcap.records import MessageIndex
 from mcap.writer import LIBRARY_IDENTIFIER, CompressionType, Writer
 
 from tether_sim import __version__
@@ -51,6 +53,48 @@ class _UnbufferedFile:
             os.close(self._fd)
 
 
+_MESSAGE_HEAD = struct.Struct('<BQHIQQ')   # opcode, record length, channel, sequence, log and publish time
+_MESSAGE_FIELDS = 2 + 4 + 8 + 8
+
+
+class _Writer(Writer):
+    """mcap's Writer, chunked, whose ``add_message`` writes the Message record with one pack.
+
+    The library builds a Message object and writes it field by field (seven calls, then a seek
+    back to patch the length): 8 us of a recorder's 11 us a message, at five messages a step on
+    the cores the lockstep run needs. This does the same bookkeeping (statistics, the chunk's
+    time range and message index) on the pinned mcap release's own state, and the records come
+    out byte for byte as the library's (test_recording_format).
+    """
+
+    def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0):
+        stats, chunk = self._Writer__statistics, self._Writer__chunk_builder
+        if stats.message_count == 0:
+            stats.message_start_time = stats.message_end_time = log_time
+        elif log_time < stats.message_start_time:
+            stats.message_start_time = log_time
+        elif log_time > stats.message_end_time:
+            stats.message_end_time = log_time
+        stats.channel_message_counts[channel_id] += 1
+        stats.message_count += 1
+        if chunk.num_messages == 0:
+            chunk.message_start_time = chunk.message_end_time = log_time
+        elif log_time < chunk.message_start_time:
+            chunk.message_start_time = log_time
+        elif log_time > chunk.message_end_time:
+            chunk.message_end_time = log_time
+        index = chunk.message_indices.get(channel_id)
+        if index is None:
+            index = chunk.message_indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
+        buffer = chunk.record_writer._buffer
+        index.records.append((log_time, buffer.tell()))
+        chunk.num_messages += 1
+        buffer.write(_MESSAGE_HEAD.pack(Opcode.MESSAGE, _MESSAGE_FIELDS + len(data), channel_id, sequence,
+                                        log_time, publish_time))
+        buffer.write(data)
+        self._Writer__maybe_finalize_chunk()
+
+
 def leading_stamp_ns(data: bytes) -> int | None:
     """The builtin_interfaces/Time a CDR payload starts with, in ns (None if negative or short)."""
     if len(data) < 12:
@@ -66,7 +110,7 @@ class RecordingWriter:
     def __init__(self, path: str, *, chunk_size: int = DEFAULT_CHUNK_SIZE,
                  metadata: Mapping[str, Mapping[str, str]] | None = None):
         self._file = _UnbufferedFile(path)
-        self._mcap = Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
+        self._mcap = _Writer(self._file, chunk_size=chunk_size, compression=CompressionType.ZSTD)
         self._schema_ids: dict[str, int] = {}
         self._stamped: dict[int, bool] = {}
         self._broken = False
