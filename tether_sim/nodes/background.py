@@ -1,8 +1,9 @@
 """One worker thread that runs submitted calls in order, for work off a node's critical path.
 
-The simulator hands it what only followers read (views for tools, /clock, markers, applied
-thrust): encoding and publishing them then overlaps the controllers' computation instead of
-delaying the next step. A call that raises stops the worker; the error is raised again in the
+The simulator hands it what only followers read and costs little Python (the beads, /clock,
+the throttled copies, the applied thrust): publishing them then overlaps the controllers'
+computation instead of delaying the next step. (The views for tools, 0.3 ms of Python a views
+step, it draws itself while it waits: here they held the GIL when a reply came.) A call that raises stops the worker; the error is raised again in the
 submitting thread at its next ``submit`` or ``drain``, so nothing fails silently.
 """
 from __future__ import annotations

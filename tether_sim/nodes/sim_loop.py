@@ -23,6 +23,7 @@ guard does with bad values (NaN, over the limit, negative lengths) it counts its
 from __future__ import annotations
 
 import time
+from collections import deque
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -51,6 +52,9 @@ FINAL_ACK_TIMEOUT = Duration(seconds=2.0)   # a dead subscriber must not hold up
 PROGRESS_EVERY_S = 2.0
 RUN_FINISHED = 'RUN_FINISHED'   # stdout line once the last step is out and the status says so
 VIEW_CHECK_S = 0.1   # wall s between looks at who subscribes to the views for tools
+# Views drawn in the loop's waits (_draw_while_waiting) may fall this many pieces behind (a
+# views step makes three) before the loop draws one without waiting for a reply to be late.
+MAX_VIEWS_BEHIND = 6
 
 
 @dataclass
@@ -153,6 +157,7 @@ class SimulatorLoop:
         self._heard_views, self._views_checked = set(), float('-inf')   # see _heard
         self._held, self._previous = None, None   # what the next state carries: held applied, step before
         self._followers_only = Background('simulator-views')   # what no controller waits for
+        self._views_to_draw: deque = deque()   # (call, args): views drawn while the loop waits
 
         self.manifests: dict[str, Manifest] = {}
         node.create_subscription(DiagnosticArray, topics.LOCKSTEP_READY, self._on_manifest, qos.LATCHED_READER)
@@ -228,6 +233,7 @@ class SimulatorLoop:
             self._publish_status(FAILED, self.sim.snapshot(), str(err))
             self._status_pub.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # followers learn why and stop
             raise
+        self._draw_every_view()
         self._followers_only.drain()   # every step's views out before the last status and the counts
         self._flush_tap()
         self._publish_status(FINISHED, snap)
@@ -246,10 +252,11 @@ class SimulatorLoop:
             print(f'PROGRESS {snap.step} {total} {self.stats.steps / max(now - wall0, 1e-9):.0f}', flush=True)
 
     def _publish_step(self, snap) -> None:
-        """The snapshot the controllers wait for, here; the beads, views, /tf, /clock and markers
-        (which no controller needs to answer) handed to the background thread, so they are encoded and
-        go out while the controllers compute (measured: with a recorder listening, the views
-        made a lockstep step 0.3 ms longer)."""
+        """The snapshot the controllers wait for, here; the beads, the copies and /clock (which no
+        controller needs to answer) handed to the background thread, and the views, /tf and
+        markers queued for the loop to draw while it waits, so they are encoded and go out while
+        the controllers compute (measured: with a recorder listening, the views made a lockstep
+        step 0.3 ms longer)."""
         views = self._views_now = self._views_this_step(snap.step)
         ns = self._step_ns = seconds_to_ns(snap.t)
         state = self.wire.state_wire(snap, self._previous, self._held, self.sim.control_dt, views=False)
@@ -267,27 +274,57 @@ class SimulatorLoop:
                 copies[self.wire.measured[1]] = measured[self.wire.measured[0]]
         self._previous = snap
         self.own_clock.set(ns)
-        self._followers_only.submit(self._publish_views, snap, ns, views, shape, copies)
+        self._followers_only.submit(self._publish_followed, ns, views, shape, copies)
+        if views:
+            self._views_to_draw.append((self._publish_views, (snap, ns)))
+            if self._wanted(self._tf_pub):
+                self._views_to_draw.append((self._publish_tf, (snap, ns)))
+            # Markers, costly to build: on views steps that are markers_every steps apart, or
+            # with each wall-rate limited set of views.
+            if self._wanted(self._markers_pub) and (self._view_period or snap.step % self.markers_every == 0):
+                self._views_to_draw.append((self._publish_markers, (snap, ns)))
 
-    def _publish_views(self, snap, ns: int, views: bool, shape: dict, copies: dict) -> None:
+    def _publish_followed(self, ns: int, views: bool, shape: dict, copies: dict) -> None:
         """In the background thread: what only followers read of one step (``shape``, every
-        step), its views, the throttled copies of its topics, /tf, /clock and markers."""
+        step), the throttled copies of its topics on views steps, and /clock."""
         for topic, data in shape.items():
             self._publish(self._state_pubs[topic], data, ns)
         if views:
             self._publish_copies(copies)
-            for topic, data in self.wire.views(snap).items():
-                self._publish(self._state_pubs[topic], data, ns, views)
-            if self._wanted(self._tf_pub):
-                frames = transforms.dynamic_transforms(self.description.kind, snap)
-                self._publish(self._tf_pub, cdr.tf_message(ns, frames), ns, views)
-            # Markers, costly to build: on views steps that are markers_every steps apart, or
-            # with each wall-rate limited set of views.
-            if self._wanted(self._markers_pub) and (self._view_period or snap.step % self.markers_every == 0):
-                self._publish(self._markers_pub, self.wire.markers(snap), ns, views)
         self._publish(self._clock_pub, cdr.clock(ns), ns)
         if self._tap is not None:
             self._tap.flush_if_due()
+
+    # The views of a views step, drawn in pieces by the loop itself while it waits for replies
+    # (_draw_while_waiting), 0.06-0.13 ms of Python each: drawn in the background thread they
+    # held the GIL when a reply came, and the loop waited for all of them (measured: a views
+    # step's reply taken 0.35 ms late).
+    def _publish_views(self, snap, ns: int) -> None:
+        for topic, data in self.wire.views(snap).items():
+            self._publish(self._state_pubs[topic], data, ns, views=True)
+
+    def _publish_tf(self, snap, ns: int) -> None:
+        frames = transforms.dynamic_transforms(self.description.kind, snap)
+        self._publish(self._tf_pub, cdr.tf_message(ns, frames), ns, views=True)
+
+    def _publish_markers(self, snap, ns: int) -> None:
+        self._publish(self._markers_pub, self.wire.markers(snap), ns, views=True)
+
+    def _draw_while_waiting(self, answered) -> None:
+        """Draw queued views one piece at a time until ``answered()``; then, if they have
+        fallen more than MAX_VIEWS_BEHIND pieces behind, one more."""
+        while self._views_to_draw and not answered():
+            call, args = self._views_to_draw.popleft()
+            call(*args)
+            self.waiter.spin_once(0.0)
+        if len(self._views_to_draw) > MAX_VIEWS_BEHIND:
+            call, args = self._views_to_draw.popleft()
+            call(*args)
+
+    def _draw_every_view(self) -> None:
+        while self._views_to_draw:
+            call, args = self._views_to_draw.popleft()
+            call(*args)
 
     def _publish_copies(self, copies: dict) -> None:
         for topic, data in copies.items():
@@ -317,6 +354,7 @@ class SimulatorLoop:
     def _drain_followers_only(self) -> None:
         """Before the run's last status: the steps already taken reach the followers."""
         try:
+            self._draw_every_view()
             self._followers_only.drain()
         except LockstepError:
             pass   # the run fails already; its own error is the one to report
@@ -492,6 +530,7 @@ class SimulatorLoop:
 
     def _await_replies(self, snap) -> dict:
         self.collector.expect(seconds_to_ns(snap.t))
+        self._draw_while_waiting(lambda: self.collector.complete)
         if not self.waiter.spin_until(lambda: self.collector.complete, self.step_timeout, poll_s=0.01):
             raise LockstepError(self._timeout_message(snap))
         return self.collector.replies()
@@ -509,6 +548,7 @@ class SimulatorLoop:
         if deadline < time.monotonic():
             self.stats.overruns += 1   # the previous step took longer than its wall interval
         self.waiter.spin_once(0.0)
+        self._draw_while_waiting(lambda: time.monotonic() >= deadline)
         while (left := deadline - time.monotonic()) > 0:
             self.waiter.spin_once(left)
         now = seconds_to_ns(snap.t)
@@ -566,6 +606,7 @@ class SimulatorLoop:
 
     def _hold_while_paused(self) -> None:
         if self.paused and not self._single_steps:   # a recording holds every step up to the pause
+            self._draw_every_view()
             self._followers_only.drain()
             self._flush_tap()
         while self.paused and not self._single_steps and not self._reset_requested:
@@ -577,6 +618,7 @@ class SimulatorLoop:
         self.sim.reset()
         self._latest.clear()
         self._commands_in.clear()
+        self._draw_every_view()
         self._followers_only.drain()
         self._flush_tap()
         self._applied, self._held, self._previous = None, None, None
