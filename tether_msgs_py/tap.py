@@ -27,7 +27,6 @@ import struct
 from collections.abc import Iterator
 
 TOPIC = '/recorder/tap'
-MSG_TYPE = 'std_msgs/msg/UInt8MultiArray'
 
 _ENCAPSULATION = b'\x00\x01\x00\x00'   # plain little-endian CDR
 _HEADER = struct.Struct('<III')   # layout.dim count, layout.data_offset, data count

@@ -19,16 +19,10 @@ PERIOD_S = 0.02
 MAX_BATCH_BYTES = 192 * 1024
 
 
-def type_name(msg_type) -> str:
-    """'sensor_msgs/msg/JointState' of a generated message class."""
-    return f'{msg_type.__module__.split(".")[0]}/msg/{msg_type.__name__}'
-
-
 class RecordingTap:
-    def __init__(self, node, counter, topics: dict[str, str]):
-        """``topics``: topic -> type of every topic tapped; ``counter`` (PublishedCounter)
-        publishes the batches, so the simulator's exit waits until each recorder has them."""
-        self.topics = dict(topics)
+    def __init__(self, node, counter):
+        """``counter`` (PublishedCounter) publishes the batches, so the simulator's exit waits
+        until each recorder has them."""
         self.publisher = node.create_publisher(UInt8MultiArray, tap.TOPIC, qos.TAP)
         self._counter = counter
         self._lock = threading.Lock()

@@ -44,7 +44,8 @@ from tether_msgs_py.stamps import seconds_to_ns
 from tether_sim.nodes import qos
 from tether_sim.nodes.background import Background
 from tether_sim.nodes.published_counts import PublishedCounter
-from tether_sim.nodes.recording_tap import RecordingTap, type_name
+from tether_sim.nodes.recording_tap import RecordingTap
+from tether_sim.recording.msg_definitions import type_name_of
 from tether_sim.nodes.runtime import OwnClock, Waiter, subscribe_parts
 
 LOCKSTEP, REALTIME = 'lockstep', 'realtime'
@@ -181,10 +182,10 @@ class SimulatorLoop:
         per_step = [*self._state_pubs.values(), *self._measured_view_pubs.values(), *self._applied_pubs.values(),
                     self._tf_pub, self._clock_pub, *filter(None, (self._measured_pub, self._markers_pub))]
         tapped = {p: p.topic_name for p in per_step}
-        types = {topic: type_name(p.msg_type) for p, topic in tapped.items()}
-        types.update({t: type_name(m) for t, m in self._command_types.items()})
+        types = {topic: type_name_of(p.msg_type) for p, topic in tapped.items()}
+        types.update({t: type_name_of(m) for t, m in self._command_types.items()})
         self.description = replace(self.description, tapped=types)
-        return RecordingTap(self.node, self.counter, types), tapped
+        return RecordingTap(self.node, self.counter), tapped
 
     # ---- protocol --------------------------------------------------------------------------
 
@@ -229,13 +230,12 @@ class SimulatorLoop:
                 self._report_progress(snap, wall0)
         except LockstepError as err:
             self._drain_followers_only()
-            self._flush_tap(FINAL_ACK_TIMEOUT)   # the recorders keep what the run did
+            if self._tap is not None:   # the recorders keep what the run did
+                self._tap.publisher.wait_for_all_acked(FINAL_ACK_TIMEOUT)
             self._publish_status(FAILED, self.sim.snapshot(), str(err))
             self._status_pub.wait_for_all_acked(FINAL_ACK_TIMEOUT)   # followers learn why and stop
             raise
-        self._draw_every_view()
-        self._followers_only.drain()   # every step's views out before the last status and the counts
-        self._flush_tap()
+        self._hand_over()   # every step's views out before the last status and the counts
         self._publish_status(FINISHED, snap)
         print(f'{RUN_FINISHED} {snap.step}', flush=True)   # for the launcher: what ends now was done
         self.stats.t, self.stats.wall_s = snap.t, time.monotonic() - wall0
@@ -314,17 +314,23 @@ class SimulatorLoop:
         """Draw queued views one piece at a time until ``answered()``; then, if they have
         fallen more than MAX_VIEWS_BEHIND pieces behind, one more."""
         while self._views_to_draw and not answered():
-            call, args = self._views_to_draw.popleft()
-            call(*args)
+            self._draw_next()
             self.waiter.spin_once(0.0)
         if len(self._views_to_draw) > MAX_VIEWS_BEHIND:
-            call, args = self._views_to_draw.popleft()
-            call(*args)
+            self._draw_next()
 
-    def _draw_every_view(self) -> None:
+    def _draw_next(self) -> None:
+        call, args = self._views_to_draw.popleft()
+        call(*args)
+
+    def _hand_over(self) -> None:
+        """Everything of the steps already taken out to the followers: the views still to
+        draw, the background thread's work, the tap's batch."""
         while self._views_to_draw:
-            call, args = self._views_to_draw.popleft()
-            call(*args)
+            self._draw_next()
+        self._followers_only.drain()
+        if self._tap is not None:
+            self._tap.flush()
 
     def _publish_copies(self, copies: dict) -> None:
         for topic, data in copies.items():
@@ -354,8 +360,7 @@ class SimulatorLoop:
     def _drain_followers_only(self) -> None:
         """Before the run's last status: the steps already taken reach the followers."""
         try:
-            self._draw_every_view()
-            self._followers_only.drain()
+            self._hand_over()
         except LockstepError:
             pass   # the run fails already; its own error is the one to report
 
@@ -407,12 +412,6 @@ class SimulatorLoop:
         """Every message taken on a command topic, as it came, to the recorders' tap, stamped
         with the step it answers (or, early or stale, the step out when it came)."""
         self._tap.add(topic, self._step_ns, data)
-
-    def _flush_tap(self, ack_timeout: Duration | None = None) -> None:
-        if self._tap is not None:
-            self._tap.flush()
-            if ack_timeout is not None:
-                self._tap.publisher.wait_for_all_acked(ack_timeout)
 
     def _await_last_replies(self, snap) -> None:
         """With recorders, the controllers' replies to the last step (which nothing waits
@@ -606,9 +605,7 @@ class SimulatorLoop:
 
     def _hold_while_paused(self) -> None:
         if self.paused and not self._single_steps:   # a recording holds every step up to the pause
-            self._draw_every_view()
-            self._followers_only.drain()
-            self._flush_tap()
+            self._hand_over()
         while self.paused and not self._single_steps and not self._reset_requested:
             self.waiter.spin_once(0.1)
         self._single_steps = max(0, self._single_steps - 1)
@@ -618,9 +615,7 @@ class SimulatorLoop:
         self.sim.reset()
         self._latest.clear()
         self._commands_in.clear()
-        self._draw_every_view()
-        self._followers_only.drain()
-        self._flush_tap()
+        self._hand_over()
         self._applied, self._held, self._previous = None, None, None
         self.stats = SimulatorStats(unknown_topics=self.stats.unknown_topics)   # the topics stay ignored
         return self.sim.snapshot()

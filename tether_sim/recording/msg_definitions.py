@@ -123,3 +123,8 @@ def message_class(type_name: str) -> type:
         return getattr(importlib.import_module(f'{package}.{namespace}'), name)
     except (ImportError, AttributeError) as exc:
         raise MessageDefinitionNotFound(f'no Python message class for {type_name}') from exc
+
+
+def type_name_of(msg_class: type) -> str:
+    """The interface type of a generated Python message class: ``message_class``'s inverse."""
+    return f'{msg_class.__module__.split(".")[0]}/msg/{msg_class.__name__}'

@@ -69,20 +69,10 @@ class _Writer(Writer):
 
     def add_message(self, channel_id: int, log_time: int, data: bytes, publish_time: int, sequence: int = 0):
         stats, chunk = self._Writer__statistics, self._Writer__chunk_builder
-        if stats.message_count == 0:
-            stats.message_start_time = stats.message_end_time = log_time
-        elif log_time < stats.message_start_time:
-            stats.message_start_time = log_time
-        elif log_time > stats.message_end_time:
-            stats.message_end_time = log_time
+        _widen(stats, stats.message_count, log_time)
         stats.channel_message_counts[channel_id] += 1
         stats.message_count += 1
-        if chunk.num_messages == 0:
-            chunk.message_start_time = chunk.message_end_time = log_time
-        elif log_time < chunk.message_start_time:
-            chunk.message_start_time = log_time
-        elif log_time > chunk.message_end_time:
-            chunk.message_end_time = log_time
+        _widen(chunk, chunk.num_messages, log_time)
         index = chunk.message_indices.get(channel_id)
         if index is None:
             index = chunk.message_indices[channel_id] = MessageIndex(channel_id=channel_id, records=[])
@@ -93,6 +83,17 @@ class _Writer(Writer):
                                         log_time, publish_time))
         buffer.write(data)
         self._Writer__maybe_finalize_chunk()
+
+
+def _widen(record, count: int, log_time: int) -> None:
+    """A record's message_start_time and message_end_time (the file's statistics, a chunk's)
+    over ``log_time`` too; ``count`` messages before it."""
+    if count == 0:
+        record.message_start_time = record.message_end_time = log_time
+    elif log_time < record.message_start_time:
+        record.message_start_time = log_time
+    elif log_time > record.message_end_time:
+        record.message_end_time = log_time
 
 
 def leading_stamp_ns(data: bytes) -> int | None:
