@@ -96,7 +96,11 @@ class Recorder(Node):
         self._excluded: set[str] = set()   # copies of recorded topics (topics.throttled), the tap
         # topic -> type of what the simulator's tap brings; None until its description says
         self._tapped: dict[str, str] | None = None if tap else {}
-        self._early_batches: list[bytes] = []   # tap batches taken before the description
+        # Tap batches taken and not written yet: written after the spin that took them, so a
+        # message taken over DDS in the same spin is stamped with the sim time before them, never
+        # with a step the run had not reached when it was published; and kept until the
+        # description names the tapped topics.
+        self._batches: list[bytes] = []
         self._declared: dict[str, dict[str, int]] = {}
         self._next_discovery = 0.0
         self._sim_ns = 0   # the last /clock tick taken: log_time of what is taken next
@@ -178,9 +182,6 @@ class Recorder(Node):
         self._write(topic, channel, data, self._sim_ns)
         if topic == DESCRIPTION and self._tapped is None:
             self._tapped = json.loads(deserialize_message(data, String).data).get('tapped', {})
-            for batch in self._early_batches:
-                self._on_tap(batch)
-            self._early_batches.clear()
 
     def _write(self, topic: str, channel: int, data: bytes, log_ns: int) -> None:
         try:
@@ -191,11 +192,19 @@ class Recorder(Node):
         self._recorded[topic] += 1
 
     def _on_tap(self, data: bytes) -> None:
-        """A batch of the simulator's tap: each entry under its own topic, at its log time."""
-        if self.failure is not None:
+        self._batches.append(data)
+
+    def write_batches(self) -> None:
+        """The tap's batches taken so far (once the description is known): each entry under its
+        own topic, at its log time."""
+        if self._tapped is None:
             return
-        if self._tapped is None:   # taken in the same spin as the description, before it
-            self._early_batches.append(data)
+        batches, self._batches = self._batches, []
+        for batch in batches:
+            self._write_batch(batch)
+
+    def _write_batch(self, data: bytes) -> None:
+        if self.failure is not None:
             return
         try:
             for topic, log_ns, message in recording_tap.entries(data):
@@ -237,6 +246,7 @@ class Recorder(Node):
         while idle < _IDLE_SPINS_TO_DRAIN and self.failure is None:
             before = self.messages_recorded
             waiter.spin_once(0.05)
+            self.write_batches()
             idle = idle + 1 if self.messages_recorded == before else 0
 
     def finish(self) -> dict:
@@ -330,6 +340,7 @@ def main(args=None) -> NoReturn:
         node.get_logger().info(f'recording every topic to {node.output}')
         while not stop.requested and node.failure is None:
             waiter.spin_once(0.05)
+            node.write_batches()
             node.housekeeping()
             time.sleep(FOLLOWER_BATCH_S)   # then the Waiter takes every queued message
         node.drain(waiter)
